@@ -1,0 +1,35 @@
+/* kartopt cli: shared helpers of the subcommands.  Only this module prints
+ * to the user and picks exit codes. */
+#ifndef KO_CLI_H
+#define KO_CLI_H
+
+#include <jansson.h>
+#include <stdio.h>
+
+#include "core/core.h"
+#include "fem/fem.h"
+
+/* Prints the recorded failure of ctx as "kartopt CMD: error: FILE:LINE:COL: key
+ * 'K': message" on stderr and returns the exit code of its status. */
+int ko_cli_fail(const char *cmd, const ko_ctx *ctx);
+/* Prints "kartopt CMD: MESSAGE" and the usage line on stderr; returns 2. */
+int ko_cli_usage_error(const char *cmd, const char *usage, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+
+/* Writes obj (stolen) as one JSON object on stdout; returns 0, or 1 when the
+ * stream fails. */
+int ko_cli_print_json(json_t *obj);
+/* Flushes and checks stdout; returns rc, or 1 when the output failed. */
+int ko_cli_finish(int rc);
+
+/* Parses a finite double from an option value; returns 0 on success. */
+int ko_cli_parse_double(const char *text, double *out);
+int ko_cli_parse_long(const char *text, long min, long max, long *out);
+
+/* 1 when stderr is a terminal (live progress), 0 for quiet log lines. */
+int ko_cli_is_tty(void);
+
+/* Makes directory path and its parents (like mkdir -p); 0 on success. */
+int ko_cli_mkdirs(const char *path);
+
+#endif

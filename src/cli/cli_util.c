@@ -1,0 +1,76 @@
+/* Helpers shared by the subcommands: errors, JSON output, frame loading. */
+#include "cli/cli.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+
+int ko_cli_fail(const char *cmd, const ko_ctx *ctx) {
+  char buf[2048];
+  ko_ctx_format(ctx, buf, sizeof buf);
+  fprintf(stderr, "kartopt %s: error: %s\n", cmd, buf);
+  return ko_status_exit_code(ctx->status);
+}
+
+int ko_cli_usage_error(const char *cmd, const char *usage, const char *fmt, ...) {
+  va_list ap;
+  fprintf(stderr, "kartopt %s: ", cmd);
+  va_start(ap, fmt);
+  vfprintf(stderr, fmt, ap);
+  va_end(ap);
+  fprintf(stderr, "\nusage: %s\n", usage);
+  return 2;
+}
+
+int ko_cli_print_json(json_t *obj) {
+  int rc = json_dumpf(obj, stdout, JSON_INDENT(2) | JSON_REAL_PRECISION(12)) ? 1 : 0;
+  json_decref(obj);
+  if (fputc('\n', stdout) == EOF) rc = 1;
+  return rc;
+}
+
+int ko_cli_finish(int rc) {
+  if (fflush(stdout) != 0 || ferror(stdout)) {
+    fprintf(stderr, "kartopt: error writing to standard output: %s\n", strerror(errno));
+    return rc ? rc : 1;
+  }
+  return rc;
+}
+
+int ko_cli_parse_double(const char *text, double *out) {
+  char *end = NULL;
+  errno = 0;
+  double v = strtod(text, &end);
+  if (end == text || *end != '\0' || errno == ERANGE || !isfinite(v)) return -1;
+  *out = v;
+  return 0;
+}
+
+int ko_cli_parse_long(const char *text, long min, long max, long *out) {
+  char *end = NULL;
+  errno = 0;
+  long v = strtol(text, &end, 10);
+  if (end == text || *end != '\0' || errno == ERANGE || v < min || v > max) return -1;
+  *out = v;
+  return 0;
+}
+
+int ko_cli_is_tty(void) { return isatty(STDERR_FILENO); }
+
+int ko_cli_mkdirs(const char *path) {
+  char buf[4096];
+  if (snprintf(buf, sizeof buf, "%s", path) >= (int)sizeof buf) return -1;
+  for (char *p = buf + 1; *p; p++) {
+    if (*p != '/') continue;
+    *p = '\0';
+    if (mkdir(buf, 0777) != 0 && errno != EEXIST) return -1;
+    *p = '/';
+  }
+  if (mkdir(buf, 0777) != 0 && errno != EEXIST) return -1;
+  return 0;
+}

@@ -1,0 +1,214 @@
+/* kartopt fem: the meshed frame model and the beam finite-element analysis.
+ *
+ * The model (ko_frame) is what src/io builds from a frame file and what every
+ * analysis reads: nodes, materials, tube groups with their sections, beam
+ * elements, rigid links, lumped masses, named points and load cases.  SI units
+ * throughout (m, kg, N, Pa).  Axes: x forward, y left, z up.  Wheels/hubs are
+ * indexed KO_FL, KO_FR, KO_RL, KO_RR (paper: 1..4).
+ *
+ * Nothing in this module reads files, prints or exits. */
+#ifndef KO_FEM_H
+#define KO_FEM_H
+
+#include <stddef.h>
+
+#include "core/core.h"
+
+enum { KO_FL = 0, KO_FR = 1, KO_RL = 2, KO_RR = 3, KO_NWHEELS = 4 };
+enum { KO_NAME_MAX = 64 };
+
+/* Degree-of-freedom bit masks, Nastran order: 1..3 translations, 4..6 rotations. */
+enum {
+  KO_DOF_TX = 1u << 0, KO_DOF_TY = 1u << 1, KO_DOF_TZ = 1u << 2,
+  KO_DOF_RX = 1u << 3, KO_DOF_RY = 1u << 4, KO_DOF_RZ = 1u << 5,
+  KO_DOF_ALL = 0x3fu,
+};
+
+typedef struct ko_material {
+  char name[KO_NAME_MAX];
+  double E_Pa;            /* Young's modulus */
+  double G_Pa;            /* shear modulus */
+  double rho_kg_per_m3;   /* density */
+  double yield_Pa;        /* yield stress, for stress checks */
+} ko_material;
+
+typedef enum {
+  KO_SECTION_TUBE = 0, /* circular tube: od_m, t_m */
+  KO_SECTION_BAR = 1,  /* solid round bar: od_m */
+  KO_SECTION_RECT = 2, /* solid rectangle: b_m along local y, h_m along local z */
+} ko_section_kind;
+
+typedef struct ko_section {
+  ko_section_kind kind;
+  double od_m; /* outer diameter (tube, bar) */
+  double t_m;  /* wall thickness (tube) */
+  double b_m;  /* width along local y (rect) */
+  double h_m;  /* height along local z (rect) */
+} ko_section;
+
+/* Section properties for the beam element.  Local x along the beam, y and z
+ * the section's principal axes. */
+typedef struct ko_section_props {
+  double A_m2;    /* area */
+  double Iy_m4;   /* second moment about local y (bending in x-z) */
+  double Iz_m4;   /* second moment about local z (bending in x-y) */
+  double J_m4;    /* torsion constant */
+  double Asy_m2;  /* shear area for shear along local y */
+  double Asz_m2;  /* shear area for shear along local z */
+  double cy_m;    /* largest |y| of the section (for bending stress) */
+  double cz_m;    /* largest |z| of the section */
+  double ct_m;    /* radius used for torsional shear stress (tube/bar: od/2) */
+} ko_section_props;
+
+/* Properties of a section (DESIGN.md 3.1).  Tube: A = pi (ro^2 - ri^2),
+ * I = pi (ro^4 - ri^4)/4, J = 2I, shear area A/2 (thin-walled tube shear
+ * coefficient, Cowper 1966 gives ~0.53).  Bar: shear coefficient 0.9 (Cowper
+ * 6(1+nu)/(7+6nu) at nu=0.3 is 0.886).  Rect: shear 5/6; torsion constant by
+ * Roark's series.  Fails (KO_ERR_INPUT) on non-positive dimensions or a wall
+ * of at least the outer radius. */
+ko_status ko_section_props_compute(const ko_section *s, ko_section_props *out, ko_ctx *ctx);
+
+/* A named tube group: every member belongs to one, design variables address
+ * groups.  An optional group (a stiffening bar) stays in the topology when
+ * absent (present == 0); its elements then carry no stiffness or mass. */
+typedef struct ko_group {
+  char name[KO_NAME_MAX];
+  ko_section section;
+  int material;  /* index into frame->materials */
+  int optional;  /* may be switched off */
+  int present;   /* 1 unless an optional group is switched off */
+} ko_group;
+
+/* One tube of the frame as the designer wrote it (straight or bent), meshed
+ * into the elements [first_element, first_element + n_elements). */
+typedef struct ko_member {
+  char name[KO_NAME_MAX];
+  int group;
+  size_t first_element;
+  size_t n_elements;
+} ko_member;
+
+/* Two-node beam element.  ref is the orientation vector (Nastran CBAR/CBEAM
+ * convention): local x runs from n1 to n2, local y lies in the plane of x and
+ * ref, z = x cross y.  Any vector not parallel to the axis. */
+typedef struct ko_element {
+  int n1, n2;
+  int group;
+  int member;
+  double ref[3];
+} ko_element;
+
+/* A rigid link (RBE2-like): the listed DOFs of each dependent node follow the
+ * independent node rigidly.  Eliminated as constraints, not stiff beams. */
+typedef struct ko_rigid_link {
+  char name[KO_NAME_MAX];
+  int independent;
+  int *dependent;
+  size_t n_dependent;
+  unsigned dofs; /* KO_DOF_* mask of the dependent nodes' DOFs tied */
+} ko_rigid_link;
+
+/* A lumped mass (CONM2-like) at a node.  Masses with bare == 0 belong to the
+ * driver/engine body or other equipment, left out of the bare-frame modes. */
+typedef struct ko_lumped_mass {
+  char name[KO_NAME_MAX];
+  int node;
+  double m_kg;
+  double I_kg_m2[3]; /* Ixx, Iyy, Izz about the node, global axes */
+  int bare;
+} ko_lumped_mass;
+
+typedef struct ko_point {
+  char name[KO_NAME_MAX];
+  int node;
+} ko_point;
+
+typedef struct ko_support {
+  int node;
+  unsigned dofs; /* KO_DOF_* mask of fixed DOFs */
+} ko_support;
+
+typedef struct ko_load {
+  int node;
+  double f[6]; /* Fx, Fy, Fz (N), Mx, My, Mz (N m), global axes */
+} ko_load;
+
+/* A load case: supports and loads; for a bench (torsion) test also the
+ * measured points and the lever arm b of K_T = F b^2 / dy (paper eq. 14). */
+typedef struct ko_load_case {
+  char name[KO_NAME_MAX];
+  ko_support *supports;
+  size_t n_supports;
+  ko_load *loads;
+  size_t n_loads;
+  int *measure;          /* nodes whose displacement is reported */
+  char (*measure_names)[KO_NAME_MAX];
+  size_t n_measure;
+  int torsion_node;      /* loaded point for K_T, or -1 */
+  double lever_arm_m;    /* b, 0 when not a torsion test */
+} ko_load_case;
+
+typedef struct ko_frame {
+  char name[KO_NAME_MAX];
+  double (*xyz)[3];
+  size_t n_nodes;
+  ko_material *materials;
+  size_t n_materials;
+  ko_group *groups;
+  size_t n_groups;
+  ko_member *members;
+  size_t n_members;
+  ko_element *elements;
+  size_t n_elements;
+  ko_rigid_link *links;
+  size_t n_links;
+  ko_lumped_mass *masses;
+  size_t n_masses;
+  ko_point *points;
+  size_t n_points;
+  ko_load_case *cases;
+  size_t n_cases;
+  int hub[KO_NWHEELS]; /* hub-centre nodes FL, FR, RL, RR, or -1 */
+  int body_node;       /* reference node of the driver/engine mass body, or -1 */
+  /* capacities of the growable arrays (private to frame.c) */
+  size_t cap_nodes, cap_elements, cap_members, cap_groups, cap_materials, cap_links,
+      cap_masses, cap_points, cap_cases;
+} ko_frame;
+
+/* An empty frame (hubs and body node -1).  Destroy with ko_frame_destroy. */
+ko_status ko_frame_create(ko_frame **out, ko_ctx *ctx);
+void ko_frame_destroy(ko_frame **frame);
+/* A deep copy. */
+ko_status ko_frame_copy(const ko_frame *src, ko_frame **out, ko_ctx *ctx);
+
+/* Builders: append and return the new index in *index (may be NULL). */
+ko_status ko_frame_add_node(ko_frame *f, const double xyz_m[3], int *index, ko_ctx *ctx);
+ko_status ko_frame_add_material(ko_frame *f, const ko_material *m, int *index, ko_ctx *ctx);
+ko_status ko_frame_add_group(ko_frame *f, const ko_group *g, int *index, ko_ctx *ctx);
+ko_status ko_frame_add_member(ko_frame *f, const ko_member *m, int *index, ko_ctx *ctx);
+ko_status ko_frame_add_element(ko_frame *f, const ko_element *e, int *index, ko_ctx *ctx);
+/* Copies the dependent list. */
+ko_status ko_frame_add_link(ko_frame *f, const ko_rigid_link *l, int *index, ko_ctx *ctx);
+ko_status ko_frame_add_mass(ko_frame *f, const ko_lumped_mass *m, int *index, ko_ctx *ctx);
+ko_status ko_frame_add_point(ko_frame *f, const char *name, int node, ko_ctx *ctx);
+/* Appends an empty load case named name and returns it in *out. */
+ko_status ko_frame_add_case(ko_frame *f, const char *name, ko_load_case **out, ko_ctx *ctx);
+ko_status ko_case_add_support(ko_load_case *c, int node, unsigned dofs, ko_ctx *ctx);
+ko_status ko_case_add_load(ko_load_case *c, int node, const double f[6], ko_ctx *ctx);
+ko_status ko_case_add_measure(ko_load_case *c, const char *name, int node, ko_ctx *ctx);
+
+/* Look-ups by name: index, or -1 when absent. */
+int ko_frame_find_point(const ko_frame *f, const char *name); /* node of a named point */
+int ko_frame_find_group(const ko_frame *f, const char *name);
+int ko_frame_find_material(const ko_frame *f, const char *name);
+const ko_load_case *ko_frame_find_case(const ko_frame *f, const char *name);
+
+/* Length of element e (m). */
+double ko_element_length(const ko_frame *f, size_t e);
+
+/* Mass of the tubes of each group (kg, out[n_groups]) and in total, from
+ * section area, length and density; absent groups weigh zero.  Lumped masses
+ * are not frame mass. */
+ko_status ko_frame_group_masses(const ko_frame *f, double *out, double *total, ko_ctx *ctx);
+
+#endif

@@ -1,0 +1,450 @@
+/* YAML access over libfyaml with positions and key paths in every error. */
+#include "io/yaml_impl.h"
+
+#include <errno.h>
+#include <libfyaml.h>
+#include <limits.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static void quiet_output(struct fy_diag *diag, void *user, const char *buf, size_t len) {
+  (void)diag; (void)user; (void)buf; (void)len;
+}
+
+static char *dir_of(const char *path, ko_ctx *ctx) {
+  const char *slash = strrchr(path, '/');
+  if (!slash) return ko_strdup(ctx, ".");
+  size_t n = (size_t)(slash - path);
+  if (n == 0) n = 1;
+  char *d = ko_calloc(ctx, n + 1, 1);
+  if (d) memcpy(d, path, n);
+  return d;
+}
+
+/* Parses either a file (text == NULL) or text; errors carry the parser's
+ * position. */
+static ko_status load(const char *name, const char *text, ko_yaml_doc **out, ko_ctx *ctx) {
+  *out = NULL;
+  if (!text) {
+    FILE *f = fopen(name, "r");
+    if (!f)
+      return ko_fail_at(ctx, KO_ERR_IO, name, 0, 0, NULL, "cannot open: %s", strerror(errno));
+    fclose(f);
+  }
+  ko_yaml_doc *doc = ko_calloc(ctx, 1, sizeof *doc);
+  if (!doc) return ctx->status;
+  doc->path = ko_strdup(ctx, name);
+  doc->dir = doc->path ? dir_of(name, ctx) : NULL;
+  if (!doc->dir) { ko_yaml_doc_destroy(&doc); return KO_ERR_NOMEM; }
+
+  struct fy_diag_cfg dcfg;
+  fy_diag_cfg_default(&dcfg);
+  dcfg.fp = NULL;
+  dcfg.output_fn = quiet_output;
+  dcfg.colorize = false;
+  struct fy_diag *diag = fy_diag_create(&dcfg);
+  if (!diag) { ko_yaml_doc_destroy(&doc); return ko_fail(ctx, KO_ERR_NOMEM, "out of memory"); }
+  fy_diag_set_collect_errors(diag, true);
+  struct fy_parse_cfg pcfg = {0};
+  pcfg.flags = FYPCF_QUIET | FYPCF_RESOLVE_DOCUMENT;
+  pcfg.diag = diag;
+  doc->fyd = text ? fy_document_build_from_string(&pcfg, text, FY_NT)
+                  : fy_document_build_from_file(&pcfg, name);
+  if (!doc->fyd) {
+    int line = 0, col = 0;
+    const char *msg = "not a valid YAML document";
+    void *it = NULL;
+    struct fy_diag_error *e = fy_diag_errors_iterate(diag, &it);
+    if (e) { line = e->line + 1; col = e->column + 1; if (e->msg) msg = e->msg; }
+    ko_fail_at(ctx, KO_ERR_INPUT, name, line, col, NULL, "not valid YAML: %s", msg);
+    fy_diag_destroy(diag);
+    ko_yaml_doc_destroy(&doc);
+    return KO_ERR_INPUT;
+  }
+  fy_diag_destroy(diag);
+  *out = doc;
+  return KO_OK;
+}
+
+ko_status ko_yaml_load(const char *path, ko_yaml_doc **out, ko_ctx *ctx) {
+  return load(path, NULL, out, ctx);
+}
+
+ko_status ko_yaml_load_string(const char *name, const char *text, ko_yaml_doc **out,
+                              ko_ctx *ctx) {
+  return load(name, text, out, ctx);
+}
+
+void ko_yaml_doc_destroy(ko_yaml_doc **doc) {
+  if (!doc || !*doc) return;
+  if ((*doc)->fyd) fy_document_destroy((*doc)->fyd);
+  ko_free((*doc)->path);
+  ko_free((*doc)->dir);
+  ko_free(*doc);
+  *doc = NULL;
+}
+
+char *ko_yaml_resolve_path(const char *dir, const char *name, ko_ctx *ctx) {
+  if (name[0] == '/' || !dir || !dir[0]) return ko_strdup(ctx, name);
+  size_t n = strlen(dir) + strlen(name) + 2;
+  char *p = ko_calloc(ctx, n, 1);
+  if (p) snprintf(p, n, "%s/%s", dir, name);
+  return p;
+}
+
+void ko_yaml_chain_free(ko_yaml_chain *chain) {
+  if (!chain) return;
+  for (size_t i = 0; i < chain->n; i++) ko_yaml_doc_destroy(&chain->docs[i]);
+  ko_free(chain->docs);
+  chain->docs = NULL;
+  chain->n = 0;
+}
+
+enum { KO_CHAIN_MAX = 32 };
+
+ko_status ko_yaml_chain_load(const char *path, const char *extend_key, ko_yaml_chain *out,
+                             ko_ctx *ctx) {
+  ko_yaml_doc *docs[KO_CHAIN_MAX];
+  char *real[KO_CHAIN_MAX];
+  size_t n = 0;
+  ko_status st = KO_OK;
+  out->docs = NULL;
+  out->n = 0;
+  char *next = ko_strdup(ctx, path);
+  if (!next) return ctx->status;
+  while (next) {
+    ko_ynode root, ext;
+    char *rp = realpath(next, NULL);
+    for (size_t i = 0; rp && i < n; i++) {
+      if (strcmp(rp, real[i]) == 0) {
+        ko_yaml_root(docs[n - 1], &root, ctx);
+        ko_yaml_get(&root, extend_key, &ext);
+        st = ko_yaml_fail(ctx, &ext, "extend loop: '%s' is already in the chain", next);
+        free(rp);
+        goto done;
+      }
+    }
+    if (n == KO_CHAIN_MAX) {
+      free(rp);
+      st = ko_fail_at(ctx, KO_ERR_INPUT, next, 0, 0, extend_key,
+                      "extend chain longer than %d files", KO_CHAIN_MAX);
+      goto done;
+    }
+    if ((st = ko_yaml_load(next, &docs[n], ctx))) { free(rp); goto done; }
+    real[n] = rp;
+    n++;
+    ko_free(next);
+    next = NULL;
+    if ((st = ko_yaml_root(docs[n - 1], &root, ctx))) goto done;
+    if (ko_yaml_get(&root, extend_key, &ext)) {
+      const char *name;
+      if ((st = ko_yaml_string(&ext, &name, ctx))) goto done;
+      next = ko_yaml_resolve_path(docs[n - 1]->dir, name, ctx);
+      if (!next) { st = ctx->status; goto done; }
+      FILE *f = fopen(next, "r");
+      if (!f) {
+        st = ko_yaml_fail(ctx, &ext, "extends '%s', which cannot be opened: %s", next,
+                          strerror(errno));
+        goto done;
+      }
+      fclose(f);
+    }
+  }
+  out->docs = ko_calloc(ctx, n, sizeof *out->docs);
+  if (!out->docs) { st = ctx->status; goto done; }
+  for (size_t i = 0; i < n; i++) out->docs[i] = docs[n - 1 - i];
+  out->n = n;
+done:
+  ko_free(next);
+  for (size_t i = 0; i < n; i++) {
+    free(real[i]);
+    if (!out->docs) ko_yaml_doc_destroy(&docs[i]);
+  }
+  return st;
+}
+
+/* --- nodes ------------------------------------------------------------------ */
+
+/* 1-based position of a node: its own token for scalars, its first item for
+ * collections; 0 when it has none (the caller keeps the key's position). */
+static void node_position(struct fy_node *fyn, int *line, int *col) {
+  for (int depth = 0; fyn && depth < 64; depth++) {
+    enum fy_node_type t = fy_node_get_type(fyn);
+    if (t == FYNT_SCALAR) {
+      struct fy_token *tok = fy_node_get_scalar_token(fyn);
+      const struct fy_mark *m = tok ? fy_token_start_mark(tok) : NULL;
+      if (m) { *line = m->line + 1; *col = m->column + 1; }
+      return;
+    }
+    void *it = NULL;
+    if (t == FYNT_MAPPING) {
+      struct fy_node_pair *p = fy_node_mapping_iterate(fyn, &it);
+      fyn = p ? fy_node_pair_key(p) : NULL;
+    } else {
+      fyn = fy_node_sequence_iterate(fyn, &it);
+    }
+  }
+}
+
+/* Writes a key path; a path longer than the buffer is cut (messages only). */
+static void keypath_set(char *dst, size_t size, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+static void keypath_set(char *dst, size_t size, const char *fmt, ...) {
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(dst, size, fmt, ap);
+  va_end(ap);
+}
+
+static void make_child(const ko_ynode *parent, struct fy_node *key, struct fy_node *value,
+                       const char *name, long index, ko_ynode *out) {
+  out->doc = parent->doc;
+  out->fyn = value;
+  out->line = parent->line;
+  out->column = parent->column;
+  if (key) node_position(key, &out->line, &out->column);
+  else if (value) node_position(value, &out->line, &out->column);
+  if (key && value && fy_node_get_type(value) == FYNT_SCALAR)
+    node_position(value, &out->line, &out->column);
+  if (index >= 0)
+    keypath_set(out->keypath, sizeof out->keypath, "%s[%ld]", parent->keypath, index);
+  else if (parent->keypath[0])
+    keypath_set(out->keypath, sizeof out->keypath, "%s.%s", parent->keypath, name);
+  else
+    keypath_set(out->keypath, sizeof out->keypath, "%s", name);
+}
+
+ko_status ko_yaml_root(const ko_yaml_doc *doc, ko_ynode *out, ko_ctx *ctx) {
+  memset(out, 0, sizeof *out);
+  out->doc = doc;
+  out->fyn = fy_document_root(doc->fyd);
+  out->line = out->column = 1;
+  if (out->fyn) node_position(out->fyn, &out->line, &out->column);
+  if (!out->fyn || fy_node_get_type(out->fyn) != FYNT_MAPPING)
+    return ko_yaml_fail(ctx, out, "the file must hold a YAML mapping of keys");
+  return KO_OK;
+}
+
+int ko_yaml_is_map(const ko_ynode *n) {
+  return n->fyn && fy_node_get_type(n->fyn) == FYNT_MAPPING;
+}
+int ko_yaml_is_seq(const ko_ynode *n) {
+  return n->fyn && fy_node_get_type(n->fyn) == FYNT_SEQUENCE;
+}
+int ko_yaml_is_scalar(const ko_ynode *n) {
+  return n->fyn && fy_node_get_type(n->fyn) == FYNT_SCALAR;
+}
+int ko_yaml_is_null(const ko_ynode *n) {
+  if (!n->fyn) return 1;
+  if (!ko_yaml_is_scalar(n)) return 0;
+  if (fy_node_get_style(n->fyn) != FYNS_PLAIN) return 0;
+  const char *s = fy_node_get_scalar0(n->fyn);
+  return !s || !s[0] || !strcmp(s, "~") || !strcmp(s, "null") || !strcmp(s, "Null") ||
+         !strcmp(s, "NULL");
+}
+
+ko_status ko_yaml_fail(ko_ctx *ctx, const ko_ynode *n, const char *fmt, ...) {
+  char msg[768];
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(msg, sizeof msg, fmt, ap);
+  va_end(ap);
+  return ko_fail_at(ctx, KO_ERR_INPUT, n->doc ? n->doc->path : NULL, n->line, n->column,
+                    n->keypath, "%s", msg);
+}
+
+ko_status ko_yaml_expect_map(const ko_ynode *n, const char *const *allowed, ko_ctx *ctx) {
+  if (!ko_yaml_is_map(n)) return ko_yaml_fail(ctx, n, "expected a mapping of keys");
+  void *it = NULL;
+  struct fy_node_pair *p;
+  while ((p = fy_node_mapping_iterate(n->fyn, &it))) {
+    struct fy_node *k = fy_node_pair_key(p);
+    const char *name = k ? fy_node_get_scalar0(k) : NULL;
+    int known = 0;
+    for (size_t i = 0; name && allowed && allowed[i]; i++)
+      if (!strcmp(name, allowed[i])) { known = 1; break; }
+    if (!known) {
+      char list[512] = "";
+      size_t used = 0;
+      for (size_t i = 0; allowed && allowed[i] && used < sizeof list; i++) {
+        int w = snprintf(list + used, sizeof list - used, "%s%s", i ? ", " : "", allowed[i]);
+        if (w > 0) used += (size_t)w;
+      }
+      ko_ynode at;
+      make_child(n, k, NULL, name ? name : "?", -1, &at);
+      return ko_yaml_fail(ctx, &at, "unknown key '%s' (expected one of: %s)",
+                          name ? name : "?", list);
+    }
+  }
+  return KO_OK;
+}
+
+ko_status ko_yaml_expect_seq(const ko_ynode *n, ko_ctx *ctx) {
+  if (!ko_yaml_is_seq(n)) return ko_yaml_fail(ctx, n, "expected a sequence (a list)");
+  return KO_OK;
+}
+
+int ko_yaml_get(const ko_ynode *n, const char *key, ko_ynode *out) {
+  if (!ko_yaml_is_map(n)) return 0;
+  void *it = NULL;
+  struct fy_node_pair *p;
+  while ((p = fy_node_mapping_iterate(n->fyn, &it))) {
+    struct fy_node *k = fy_node_pair_key(p);
+    const char *name = k ? fy_node_get_scalar0(k) : NULL;
+    if (name && !strcmp(name, key)) {
+      make_child(n, k, fy_node_pair_value(p), key, -1, out);
+      return 1;
+    }
+  }
+  return 0;
+}
+
+ko_status ko_yaml_require(const ko_ynode *n, const char *key, ko_ynode *out, ko_ctx *ctx) {
+  if (ko_yaml_get(n, key, out)) return KO_OK;
+  ko_ynode at = *n;
+  if (at.keypath[0])
+    keypath_set(at.keypath, sizeof at.keypath, "%s.%s", n->keypath, key);
+  else
+    keypath_set(at.keypath, sizeof at.keypath, "%s", key);
+  return ko_yaml_fail(ctx, &at, "missing required key '%s'", key);
+}
+
+size_t ko_yaml_count(const ko_ynode *n) {
+  if (ko_yaml_is_map(n)) return (size_t)fy_node_mapping_item_count(n->fyn);
+  if (ko_yaml_is_seq(n)) return (size_t)fy_node_sequence_item_count(n->fyn);
+  return 0;
+}
+
+ko_status ko_yaml_seq_at(const ko_ynode *n, size_t i, ko_ynode *out, ko_ctx *ctx) {
+  if (!ko_yaml_is_seq(n)) return ko_yaml_fail(ctx, n, "expected a sequence (a list)");
+  struct fy_node *item = fy_node_sequence_get_by_index(n->fyn, (int)i);
+  if (!item) return ko_yaml_fail(ctx, n, "no item %zu", i);
+  make_child(n, NULL, item, NULL, (long)i, out);
+  return KO_OK;
+}
+
+ko_status ko_yaml_map_at(const ko_ynode *n, size_t i, const char **key, ko_ynode *out,
+                         ko_ctx *ctx) {
+  if (!ko_yaml_is_map(n)) return ko_yaml_fail(ctx, n, "expected a mapping of keys");
+  struct fy_node_pair *p = fy_node_mapping_get_by_index(n->fyn, (int)i);
+  if (!p) return ko_yaml_fail(ctx, n, "no item %zu", i);
+  struct fy_node *k = fy_node_pair_key(p);
+  const char *name = k ? fy_node_get_scalar0(k) : NULL;
+  if (!name) return ko_yaml_fail(ctx, n, "a key must be a plain string");
+  make_child(n, k, fy_node_pair_value(p), name, -1, out);
+  *key = name;
+  return KO_OK;
+}
+
+/* --- scalars ---------------------------------------------------------------- */
+
+ko_status ko_yaml_string(const ko_ynode *n, const char **out, ko_ctx *ctx) {
+  if (!ko_yaml_is_scalar(n) || ko_yaml_is_null(n))
+    return ko_yaml_fail(ctx, n, "expected a string");
+  *out = fy_node_get_scalar0(n->fyn);
+  if (!*out) return ko_yaml_fail(ctx, n, "expected a string");
+  return KO_OK;
+}
+
+ko_status ko_yaml_req_string(const ko_ynode *map, const char *key, const char **out,
+                             ko_ctx *ctx) {
+  ko_ynode v;
+  ko_status st = ko_yaml_require(map, key, &v, ctx);
+  return st ? st : ko_yaml_string(&v, out, ctx);
+}
+
+ko_status ko_yaml_number(const ko_ynode *n, double scale, int check, double *out,
+                         ko_ctx *ctx) {
+  const char *s = ko_yaml_is_scalar(n) && !ko_yaml_is_null(n) ? fy_node_get_scalar0(n->fyn)
+                                                             : NULL;
+  if (!s) return ko_yaml_fail(ctx, n, "expected a number");
+  char *end = NULL;
+  errno = 0;
+  double v = strtod(s, &end);
+  while (end && (*end == ' ' || *end == '\t')) end++;
+  if (end == s || !end || *end != '\0')
+    return ko_yaml_fail(ctx, n, "expected a number, found '%s'", s);
+  if (!isfinite(v) || errno == ERANGE)
+    return ko_yaml_fail(ctx, n, "the value '%s' is not a finite number", s);
+  if ((check & KO_Y_POSITIVE) && !(v > 0))
+    return ko_yaml_fail(ctx, n, "the value must be positive, found %s", s);
+  if ((check & KO_Y_NONNEG) && !(v >= 0))
+    return ko_yaml_fail(ctx, n, "the value must not be negative, found %s", s);
+  *out = v * scale;
+  return KO_OK;
+}
+
+ko_status ko_yaml_opt_number(const ko_ynode *map, const char *key, double scale, int check,
+                             double *out, ko_ctx *ctx) {
+  ko_ynode v;
+  if (!ko_yaml_get(map, key, &v)) return KO_OK;
+  return ko_yaml_number(&v, scale, check, out, ctx);
+}
+
+ko_status ko_yaml_req_number(const ko_ynode *map, const char *key, double scale, int check,
+                             double *out, ko_ctx *ctx) {
+  ko_ynode v;
+  ko_status st = ko_yaml_require(map, key, &v, ctx);
+  return st ? st : ko_yaml_number(&v, scale, check, out, ctx);
+}
+
+ko_status ko_yaml_numbers(const ko_ynode *node, size_t n, double scale, double *out,
+                          ko_ctx *ctx) {
+  if (!ko_yaml_is_seq(node) || ko_yaml_count(node) != n)
+    return ko_yaml_fail(ctx, node, "expected a list of %zu numbers", n);
+  for (size_t i = 0; i < n; i++) {
+    ko_ynode item;
+    ko_status st = ko_yaml_seq_at(node, i, &item, ctx);
+    if (!st) st = ko_yaml_number(&item, scale, KO_Y_ANY, &out[i], ctx);
+    if (st) return st;
+  }
+  return KO_OK;
+}
+
+ko_status ko_yaml_integer(const ko_ynode *n, long min, long max, long *out, ko_ctx *ctx) {
+  const char *s = ko_yaml_is_scalar(n) && !ko_yaml_is_null(n) ? fy_node_get_scalar0(n->fyn)
+                                                             : NULL;
+  if (!s) return ko_yaml_fail(ctx, n, "expected an integer");
+  char *end = NULL;
+  errno = 0;
+  long v = strtol(s, &end, 10);
+  if (end == s || *end != '\0' || errno == ERANGE)
+    return ko_yaml_fail(ctx, n, "expected an integer, found '%s'", s);
+  if (v < min || v > max)
+    return ko_yaml_fail(ctx, n, "the value %ld is outside %ld..%ld", v, min, max);
+  *out = v;
+  return KO_OK;
+}
+
+ko_status ko_yaml_bool(const ko_ynode *n, int *out, ko_ctx *ctx) {
+  static const char *const yes[] = {"true", "True", "TRUE", "yes", "on", NULL};
+  static const char *const no[] = {"false", "False", "FALSE", "no", "off", NULL};
+  const char *s = ko_yaml_is_scalar(n) ? fy_node_get_scalar0(n->fyn) : NULL;
+  for (size_t i = 0; s && yes[i]; i++) if (!strcmp(s, yes[i])) { *out = 1; return KO_OK; }
+  for (size_t i = 0; s && no[i]; i++) if (!strcmp(s, no[i])) { *out = 0; return KO_OK; }
+  return ko_yaml_fail(ctx, n, "expected true or false");
+}
+
+ko_status ko_yaml_opt_bool(const ko_ynode *map, const char *key, int *out, ko_ctx *ctx) {
+  ko_ynode v;
+  if (!ko_yaml_get(map, key, &v)) return KO_OK;
+  return ko_yaml_bool(&v, out, ctx);
+}
+
+ko_status ko_yaml_choice(const ko_ynode *n, const char *const *choices, int *index,
+                         ko_ctx *ctx) {
+  const char *s;
+  ko_status st = ko_yaml_string(n, &s, ctx);
+  if (st) return st;
+  char list[512] = "";
+  size_t used = 0;
+  for (int i = 0; choices[i]; i++) {
+    if (!strcmp(s, choices[i])) { *index = i; return KO_OK; }
+    int w = snprintf(list + used, sizeof list - used, "%s%s", i ? ", " : "", choices[i]);
+    if (w > 0 && (size_t)w < sizeof list - used) used += (size_t)w;
+  }
+  return ko_yaml_fail(ctx, n, "unknown value '%s' (expected one of: %s)", s, list);
+}

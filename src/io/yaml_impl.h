@@ -1,0 +1,113 @@
+/* Private to src/io: a thin layer over libfyaml that every reader uses, so
+ * that each error names the file, line, column and key path, and values are
+ * checked (unknown keys, missing keys, non-finite or negative numbers) the
+ * same way everywhere.  Units are converted by the caller's scale factor. */
+#ifndef KO_IO_YAML_IMPL_H
+#define KO_IO_YAML_IMPL_H
+
+#include <stddef.h>
+
+#include "core/core.h"
+
+struct fy_document;
+struct fy_node;
+
+/* One parsed file.  path is as given (used in messages). */
+typedef struct ko_yaml_doc {
+  char *path;
+  char *dir; /* directory of path, for files it names relative to itself */
+  struct fy_document *fyd;
+} ko_yaml_doc;
+
+/* A file and the files it extends, base first: docs[0] is the root of the
+ * chain, docs[n-1] the file that was asked for. */
+typedef struct ko_yaml_chain {
+  ko_yaml_doc **docs;
+  size_t n;
+} ko_yaml_chain;
+
+/* A node of a document with where it stands and how it was reached. */
+typedef struct ko_ynode {
+  const ko_yaml_doc *doc;
+  struct fy_node *fyn;
+  int line, column;  /* 1-based position of the node (or of its key) */
+  char keypath[256]; /* "groups.main_rails.t_mm", "tubes[3].from" */
+} ko_ynode;
+
+/* Parses path; a file that cannot be read or is not YAML is KO_ERR_INPUT
+ * (KO_ERR_IO when it cannot be opened) with the parser's line and column. */
+ko_status ko_yaml_load(const char *path, ko_yaml_doc **out, ko_ctx *ctx);
+/* Parses YAML text held in memory; name is used in messages. */
+ko_status ko_yaml_load_string(const char *name, const char *text, ko_yaml_doc **out,
+                              ko_ctx *ctx);
+void ko_yaml_doc_destroy(ko_yaml_doc **doc);
+
+/* Loads path and, following the string key extend_key of each root mapping
+ * (a path relative to the file that names it), every file it extends.  An
+ * extend loop is KO_ERR_INPUT naming the key.  max_depth bounds the chain. */
+ko_status ko_yaml_chain_load(const char *path, const char *extend_key,
+                             ko_yaml_chain *out, ko_ctx *ctx);
+void ko_yaml_chain_free(ko_yaml_chain *chain);
+
+/* The root of doc, which must be a mapping. */
+ko_status ko_yaml_root(const ko_yaml_doc *doc, ko_ynode *out, ko_ctx *ctx);
+
+int ko_yaml_is_map(const ko_ynode *n);
+int ko_yaml_is_seq(const ko_ynode *n);
+int ko_yaml_is_scalar(const ko_ynode *n);
+int ko_yaml_is_null(const ko_ynode *n); /* "~", "null" or empty plain scalar */
+
+/* Records KO_ERR_INPUT at node n (file, line, column, key path); returns it. */
+ko_status ko_yaml_fail(ko_ctx *ctx, const ko_ynode *n, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+
+/* Fails unless n is a mapping whose keys are all in allowed (NULL-ended);
+ * names the first unknown key at its position, with the allowed ones. */
+ko_status ko_yaml_expect_map(const ko_ynode *n, const char *const *allowed, ko_ctx *ctx);
+ko_status ko_yaml_expect_seq(const ko_ynode *n, ko_ctx *ctx);
+
+/* Child of mapping n under key: returns 1 and fills out when present. */
+int ko_yaml_get(const ko_ynode *n, const char *key, ko_ynode *out);
+/* As ko_yaml_get, but a missing key is an error at n. */
+ko_status ko_yaml_require(const ko_ynode *n, const char *key, ko_ynode *out, ko_ctx *ctx);
+
+size_t ko_yaml_count(const ko_ynode *n); /* items of a mapping or sequence */
+/* i-th item of a sequence (key path "parent[i]"). */
+ko_status ko_yaml_seq_at(const ko_ynode *n, size_t i, ko_ynode *out, ko_ctx *ctx);
+/* i-th pair of a mapping: its key text (owned by the document) and value. */
+ko_status ko_yaml_map_at(const ko_ynode *n, size_t i, const char **key, ko_ynode *out,
+                         ko_ctx *ctx);
+
+/* Value checks for numbers. */
+enum {
+  KO_Y_ANY = 0,
+  KO_Y_NONNEG = 1,   /* >= 0 */
+  KO_Y_POSITIVE = 2, /* > 0 */
+};
+/* The scalar n as a finite number times scale (mm -> m: KO_MM).  Not a
+ * number, NaN, infinite, or failing the check is an error at n. */
+ko_status ko_yaml_number(const ko_ynode *n, double scale, int check, double *out,
+                         ko_ctx *ctx);
+/* Optional key: leaves *out unchanged (the default) when absent. */
+ko_status ko_yaml_opt_number(const ko_ynode *map, const char *key, double scale,
+                             int check, double *out, ko_ctx *ctx);
+ko_status ko_yaml_req_number(const ko_ynode *map, const char *key, double scale,
+                             int check, double *out, ko_ctx *ctx);
+/* A sequence of exactly n numbers, each times scale. */
+ko_status ko_yaml_numbers(const ko_ynode *node, size_t n, double scale, double *out,
+                          ko_ctx *ctx);
+ko_status ko_yaml_integer(const ko_ynode *n, long min, long max, long *out, ko_ctx *ctx);
+ko_status ko_yaml_bool(const ko_ynode *n, int *out, ko_ctx *ctx);
+ko_status ko_yaml_opt_bool(const ko_ynode *map, const char *key, int *out, ko_ctx *ctx);
+/* The scalar text of n (owned by the document). */
+ko_status ko_yaml_string(const ko_ynode *n, const char **out, ko_ctx *ctx);
+ko_status ko_yaml_req_string(const ko_ynode *map, const char *key, const char **out,
+                             ko_ctx *ctx);
+/* The scalar n, which must be one of choices (NULL-ended); *index its place. */
+ko_status ko_yaml_choice(const ko_ynode *n, const char *const *choices, int *index,
+                         ko_ctx *ctx);
+
+/* Joins dir and a path named in a file (absolute paths are kept). */
+char *ko_yaml_resolve_path(const char *dir, const char *name, ko_ctx *ctx);
+
+#endif

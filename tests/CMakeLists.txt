@@ -1,0 +1,42 @@
+# Every tests/<module>/test_*.c is a test program linked with the library, and
+# every tests/cli/*.sh an end-to-end test of the program; both register
+# themselves here, so a new test needs no edit of this file.
+# Label "slow" marks tests left out of the sanitizer build (see ./kartopt test):
+# a test file opts in with a line "// ctest-labels: slow".
+file(GLOB KO_TEST_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*/test_*.c")
+foreach(src IN LISTS KO_TEST_SOURCES)
+  get_filename_component(name "${src}" NAME_WE)
+  get_filename_component(dir "${src}" DIRECTORY)
+  get_filename_component(module "${dir}" NAME)
+  set(target "${module}_${name}")
+  add_executable(${target} "${src}")
+  target_include_directories(${target} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+  target_link_libraries(${target} PRIVATE kartopt_lib)
+  add_test(NAME "${module}/${name}" COMMAND ${target}
+           WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}")
+  file(STRINGS "${src}" labels REGEX "^// ctest-labels:")
+  set(test_labels "${module}")
+  if(labels)
+    string(REGEX REPLACE "^// ctest-labels: *" "" l "${labels}")
+    string(REPLACE " " ";" l "${l}")
+    list(APPEND test_labels ${l})
+  endif()
+  set_tests_properties("${module}/${name}" PROPERTIES LABELS "${test_labels}"
+    ENVIRONMENT "KO_SOURCE_DIR=${PROJECT_SOURCE_DIR};OPENBLAS_NUM_THREADS=1")
+endforeach()
+
+file(GLOB KO_CLI_TESTS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh")
+foreach(script IN LISTS KO_CLI_TESTS)
+  get_filename_component(name "${script}" NAME_WE)
+  add_test(NAME "cli/${name}" COMMAND bash "${script}" "$<TARGET_FILE:kartopt>"
+           WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}")
+  file(STRINGS "${script}" labels REGEX "^# ctest-labels:")
+  set(test_labels "cli")
+  if(labels)
+    string(REGEX REPLACE "^# ctest-labels: *" "" l "${labels}")
+    string(REPLACE " " ";" l "${l}")
+    list(APPEND test_labels ${l})
+  endif()
+  set_tests_properties("cli/${name}" PROPERTIES LABELS "${test_labels}"
+    ENVIRONMENT "KO_SOURCE_DIR=${PROJECT_SOURCE_DIR};OPENBLAS_NUM_THREADS=1")
+endforeach()
