@@ -12,6 +12,8 @@
 
 #include <stddef.h>
 
+#include <cholmod.h>
+
 #include "core/core.h"
 
 enum { KO_FL = 0, KO_FR = 1, KO_RL = 2, KO_RR = 3, KO_NWHEELS = 4 };
@@ -210,5 +212,68 @@ double ko_element_length(const ko_frame *f, size_t e);
  * section area, length and density; absent groups weigh zero.  Lumped masses
  * are not frame mass. */
 ko_status ko_frame_group_masses(const ko_frame *f, double *out, double *total, ko_ctx *ctx);
+
+/* ===== Finite-element analysis (assembly, factorisation, solves) =========
+ * Contract shared by static analysis, condensation, modes and FRF.
+ * DOFs: 6 per node (ux uy uz rx ry rz), "full" vectors have 6*n_nodes
+ * entries.  Rigid-link dependents are eliminated (u_dep = T u_indep), the
+ * DOFs fixed by the supports are removed, and so are DOFs that no present
+ * element reaches (nodes only on switched-off optional members); what is left
+ * are the free ("reduced") DOFs. */
+typedef struct ko_fem ko_fem;
+
+typedef struct ko_fem_options {
+  const ko_support *supports; /* fixed DOFs, may be NULL */
+  size_t n_supports;
+  int mass;   /* also assemble the mass matrix */
+  int lumped; /* lumped instead of consistent element mass */
+  int bare;   /* leave out lumped masses with bare == 0 */
+} ko_fem_options;
+
+/* Numbers the DOFs and builds the sparsity pattern and the CHOLMOD symbolic
+ * analysis once for this frame topology and support set.  The frame must
+ * outlive nothing: the workspace copies what it needs. */
+ko_status ko_fem_create(const ko_frame *f, const ko_fem_options *opt, ko_fem **out,
+                        ko_ctx *ctx);
+void ko_fem_destroy(ko_fem **fem);
+/* (Re)assembles K (and M) from the frame's current group sections; f must
+ * have the topology fem was created for.  No new symbolic analysis. */
+ko_status ko_fem_assemble(ko_fem *fem, const ko_frame *f, ko_ctx *ctx);
+/* Numeric Cholesky of the reduced K.  Not positive definite is
+ * KO_ERR_MECHANISM naming the node and DOF. */
+ko_status ko_fem_factor(ko_fem *fem, ko_ctx *ctx);
+/* u_full = displacements (m, rad) for full load vector f_full (N, N m),
+ * after ko_fem_factor.  Dependent and fixed DOFs are filled in. */
+ko_status ko_fem_solve(ko_fem *fem, const double *f_full, double *u_full, ko_ctx *ctx);
+size_t ko_fem_n_free(const ko_fem *fem);
+/* Reduced symmetric matrices (upper triangle stored, stype 1), owned by fem. */
+const cholmod_sparse *ko_fem_stiffness(const ko_fem *fem);
+const cholmod_sparse *ko_fem_mass(const ko_fem *fem); /* NULL unless opt.mass */
+cholmod_common *ko_fem_cholmod(ko_fem *fem);
+/* Maps between full and reduced vectors: u_full = T u_red (fixed DOFs zero),
+ * f_red = T^T f_full. */
+void ko_fem_expand(const ko_fem *fem, const double *u_red, double *u_full);
+void ko_fem_restrict(const ko_fem *fem, const double *f_full, double *f_red);
+/* Full DOF index of reduced DOF i, and (node, local dof 0..5) of a full index. */
+size_t ko_fem_free_dof(const ko_fem *fem, size_t i);
+
+/* ===== Hub compliance by static condensation (DESIGN.md 3.3) ============ */
+typedef struct ko_hub_compliance {
+  double C_m_per_N[KO_NWHEELS][KO_NWHEELS]; /* hub z compliance, body node clamped */
+  double K_N_per_m[KO_NWHEELS][KO_NWHEELS]; /* its inverse */
+  double wheel_rate_N_per_m[KO_NWHEELS];    /* diagonal of K */
+  double twist_stiffness_N_per_m;           /* warp: load pattern (+,-,-,+) */
+  double torsional_stiffness_Nmm_per_deg;   /* bench-test convention */
+} ko_hub_compliance;
+
+/* Workspace built once per frame topology, refactorised per candidate. */
+typedef struct ko_condenser ko_condenser;
+ko_status ko_condenser_create(const ko_frame *f, ko_condenser **out, ko_ctx *ctx);
+void ko_condenser_destroy(ko_condenser **c);
+/* Assembles with f's current sections, refactorises, four solves. */
+ko_status ko_condenser_run(ko_condenser *c, const ko_frame *f, ko_hub_compliance *out,
+                           ko_ctx *ctx);
+/* One-shot convenience: create, run, destroy. */
+ko_status ko_fem_condense(const ko_frame *f, ko_hub_compliance *out, ko_ctx *ctx);
 
 #endif

@@ -12,4 +12,53 @@
  * The caller owns *out (ko_frame_destroy).  KO_ERR_INPUT on bad input. */
 ko_status ko_io_read_frame(const char *path, ko_frame **out, ko_ctx *ctx);
 
+/* Options of the frame reader. */
+typedef struct ko_io_frame_options {
+  double element_length_scale; /* multiplies the file's target element length (1 = as written; 0.5 = 2x finer) */
+} ko_io_frame_options;
+ko_status ko_io_read_frame_opts(const char *path, const ko_io_frame_options *opt,
+                                ko_frame **out, ko_ctx *ctx);
+
+/* ===== Plots (PLplot, PNG through the cairo driver) ====================== */
+typedef enum { KO_PLOT_LINE = 0, KO_PLOT_POINTS = 1, KO_PLOT_LINE_POINTS = 2 } ko_plot_style;
+
+typedef struct ko_plot_series {
+  const char *label;  /* legend text, or NULL */
+  const double *x, *y;
+  size_t n;
+  ko_plot_style style;
+} ko_plot_series;
+
+typedef struct ko_plot_note { /* a labelled point, e.g. a peak */
+  double x, y;
+  const char *text;
+} ko_plot_note;
+
+typedef struct ko_plot_span { /* a shaded x-interval, e.g. wheel lifted */
+  double x0, x1;
+} ko_plot_span;
+
+typedef struct ko_plot {
+  const char *title, *xlabel, *ylabel;
+  int logy;                 /* logarithmic y axis */
+  int equal_axes;           /* same scale on x and y (trajectories) */
+  const ko_plot_series *series;
+  size_t n_series;
+  const ko_plot_note *notes;
+  size_t n_notes;
+  const ko_plot_span *spans;
+  size_t n_spans;
+  double xmin, xmax, ymin, ymax; /* all zero: automatic */
+} ko_plot;
+
+/* Writes panels (rows x cols, filled row by row) into one PNG image. */
+ko_status ko_plot_write_png(const char *path, const ko_plot *panels, size_t n_panels,
+                            int rows, int cols, ko_ctx *ctx);
+
+/* ===== CSV, data-logger style ============================================ */
+/* A header row of names, a row of units, then nrows rows of ncols numbers
+ * (row-major data[r*ncols + c]), full precision. */
+ko_status ko_csv_write(const char *path, const char *const *names, const char *const *units,
+                       size_t ncols, const double *data, size_t nrows, ko_ctx *ctx);
+
 #endif
