@@ -61,4 +61,17 @@ ko_status ko_plot_write_png(const char *path, const ko_plot *panels, size_t n_pa
 ko_status ko_csv_write(const char *path, const char *const *names, const char *const *units,
                        size_t ncols, const double *data, size_t nrows, ko_ctx *ctx);
 
+
+/* ===== Vehicle set-up data (the frame file's `vehicle:` block) ============
+ * Reads the `vehicle:` block of the frame file path and of every file it
+ * extends, merged key by key: blocks are applied base first, so a key set in
+ * a later file overrides the same key of the file it extends (a table such
+ * as stiffness_table is replaced whole).  frame gives the hub centres
+ * (frame->hub[]) and the named points a linkage point may name.  *out starts
+ * from ko_vehicle_defaults.  Keys in docs/vehicle.md.  KO_ERR_INPUT with
+ * file, line, column and key on bad input. */
+struct ko_vehicle;
+ko_status ko_io_read_vehicle(const char *path, const ko_frame *frame,
+                             struct ko_vehicle *out, ko_ctx *ctx);
+
 #endif

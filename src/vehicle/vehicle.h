@@ -51,6 +51,12 @@ double ko_tire_radial_stiffness(const ko_tire *t, double vx_m_per_s);
  * forces.  Never NaN for finite inputs. */
 void ko_tire_forces(const ko_tire *t, double Fz_N, double slip_angle_rad, double slip_ratio,
                     double *Fx_N, double *Fy_N);
+/* Defaults of DESIGN.md section 5 (Lot & Dal Bianco 2016): Magic Formula
+ * model, radius 0.139 m, radial stiffness 64.5 N/mm front / 61.3 N/mm rear
+ * (one-entry table at 0.8 bar), no speed stiffening; bilinear parameters
+ * matched to the Magic Formula near the static load (docs/vehicle.md).
+ * rear: 0 front tire, 1 rear tire. */
+void ko_tire_defaults(ko_tire *t, int rear);
 
 /* ===== Steering (DESIGN.md 3.6, paper eq. 13) ============================ */
 typedef struct ko_steering {
@@ -75,6 +81,18 @@ ko_status ko_steering_wheel_angles(const ko_steering *s, double steering_wheel_r
  * each wheel about its kingpin axis by wheel_rad (rotation matrices). */
 void ko_steering_hub_heights(const ko_steering *s, const double wheel_rad[2],
                              double dz_m[2]);
+/* The reference linkage (docs/vehicle.md) placed on the given front hub
+ * centres (chassis x-y, m): kingpins 0.17 m inboard of the hubs, caster 20
+ * deg, kingpin inclination 12 deg, rearward steering arms aimed at the rear
+ * axle centre (rear_axle_x_m), column plate behind the front axle; about
+ * 1:1.2 steering ratio and near-Ackermann. */
+void ko_steering_reference(ko_steering *s, const double hub_fl_xy_m[2],
+                           const double hub_fr_xy_m[2], double rear_axle_x_m);
+/* Ackermann percentage of a pair of wheel angles: 100 (delta_in - delta_out) /
+ * (delta_in,Ackermann(delta_out) - delta_out), with cot(delta_out) -
+ * cot(delta_in,Ack) = kingpin track / wheelbase.  0 for straight ahead. */
+double ko_steering_ackermann_percent(const ko_steering *s, double wheelbase_m,
+                                     const double wheel_rad[2]);
 
 /* ===== The vehicle ======================================================== */
 typedef struct ko_vehicle {
@@ -94,6 +112,17 @@ typedef struct ko_vehicle {
   double rolling_resistance;   /* coefficient, 0: none */
   int paper_mode;              /* 1: no rear longitudinal slip (paper) */
 } ko_vehicle;
+
+/* The paper's Table 1 kart with the Lot 2016 set-up (DESIGN.md 5): origin at
+ * the front axle centre, front hubs at x 0, y +-0.48 m, rear hubs at x
+ * -1.095 m, y +-0.58 m, CG 0.625 m behind the front axle, 0.246 m high, 135
+ * kg, Iz 11 kg m^2; Magic Formula tires; the reference steering linkage; rear
+ * axle 0.2 kg m^2, brake 200 N m, engine 20.1 kW with 8.15 gear ratio (drive
+ * torque limit 250 N m at the axle), no drag (CdA 0.7 m^2 only when set),
+ * no rolling resistance, paper_mode 0. */
+void ko_vehicle_defaults(ko_vehicle *v);
+/* Mean front hub x minus mean rear hub x (m). */
+double ko_vehicle_wheelbase(const ko_vehicle *v);
 
 /* ===== Elastic load transfer (DESIGN.md 3.7) ============================ */
 typedef struct ko_wheel_loads {
