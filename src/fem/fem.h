@@ -276,4 +276,105 @@ ko_status ko_condenser_run(ko_condenser *c, const ko_frame *f, ko_hub_compliance
 /* One-shot convenience: create, run, destroy. */
 ko_status ko_fem_condense(const ko_frame *f, ko_hub_compliance *out, ko_ctx *ctx);
 
+/* ===== Natural modes and harmonic response (DESIGN.md 3.4) ==============
+ * Owner: femmodes (src/fem/modes.c, src/fem/frf.c).  See docs/modes.md. */
+
+/* Options of the shift-invert Lanczos eigen-solver (ARPACK mode 3). */
+typedef struct ko_eigs_options {
+  size_t count;    /* eigenpairs wanted, nearest the shift (0: as max_hz needs, or 20) */
+  double max_hz;   /* > 0: every eigenpair with f <= max_hz (count, if set, caps it) */
+  double shift_hz; /* sigma = -(2 pi shift_hz)^2 when > 0, +(2 pi |shift_hz|)^2 when
+                      < 0 (a shift inside the spectrum); 0: the default 1 Hz */
+  double tol;      /* ARPACK relative tolerance (0: 1e-12) */
+  int maxiter;     /* implicit restarts (0: 1000) */
+  size_t ncv;      /* Lanczos basis size (0: min(n, max(2 nev + 1, nev + 20))) */
+} ko_eigs_options;
+
+/* Eigenpairs of K phi = lambda M phi in ascending lambda (= omega^2). */
+typedef struct ko_eigs {
+  size_t n;       /* eigenpairs */
+  size_t n_dof;   /* length of each vector */
+  double *lambda; /* omega^2, rad^2/s^2 */
+  double *phi;    /* n_dof x n, column-major; phi_j^T M phi_k = delta_jk */
+  double sigma;   /* the shift used, rad^2/s^2 */
+  double max_residual; /* max_k |K phi - lambda M phi| / (|K phi| + max(|lambda|,|sigma|) |M phi|) */
+  int n_restarts;      /* ARPACK iterations (iparam[2]) of the last run */
+  int n_op;            /* applications of OP = (K - sigma M)^-1 M */
+} ko_eigs;
+
+/* Solves K phi = lambda M phi for the eigenpairs nearest sigma: one LDL'
+ * factorisation of K - sigma M (CHOLMOD simplicial LDL', so an indefinite
+ * shifted matrix is fine), ARPACK dsaupd/dseupd in mode 3 (OP = (K - sigma
+ * M)^-1 M, B = M), mass-normalised vectors.  K and M are symmetric, upper
+ * triangle stored (stype 1), int or long indices, M positive definite; they
+ * are borrowed.  cm is used for the factorisation (its supernodal/final_ll
+ * settings are restored on return).  KO_ERR_NOT_CONVERGED when ARPACK stops
+ * at maxiter or a residual exceeds 1e-6; KO_ERR_SOLVER when K - sigma M is
+ * singular (sigma is an eigenvalue).  Free *out with ko_eigs_destroy. */
+ko_status ko_eigs_solve(const cholmod_sparse *K, const cholmod_sparse *M,
+                        const ko_eigs_options *opt, ko_eigs **out, cholmod_common *cm,
+                        ko_ctx *ctx);
+void ko_eigs_destroy(ko_eigs **e);
+/* Signed frequency (Hz) of an eigenvalue: sign(lambda) sqrt(|lambda|) / 2 pi. */
+double ko_eigs_hz(double lambda);
+
+typedef enum {
+  KO_MODE_RIGID = 0,   /* |f| < rigid_hz */
+  KO_MODE_BENDING = 1, /* out of plane (z), z field symmetric about the x-z plane */
+  KO_MODE_TWISTING = 2,/* out of plane (z), z field antisymmetric about the x-z plane */
+  KO_MODE_INPLANE = 3, /* mostly x-y motion */
+} ko_mode_type;
+/* "rigid", "bending", "twisting", "in-plane". */
+const char *ko_mode_type_name(ko_mode_type t);
+
+typedef struct ko_modes_options {
+  ko_eigs_options eigs; /* count here means elastic modes wanted (default 20) */
+  double rigid_hz;      /* |f| below this is a rigid-body mode (0: 1 Hz) */
+  const ko_support *supports; /* NULL: free-free */
+  size_t n_supports;
+  int lumped;     /* lumped element mass */
+  int with_body;  /* include the non-bare (driver/engine) lumped masses */
+} ko_modes_options;
+
+/* Modes of a frame, rigid-body modes first, then elastic, ascending. */
+typedef struct ko_modes {
+  size_t n;        /* all modes */
+  size_t n_rigid;  /* the first n_rigid are rigid-body modes */
+  size_t n_nodes;  /* full vectors have 6 n_nodes entries (ux uy uz rx ry rz) */
+  double *lambda;  /* omega^2, rad^2/s^2 */
+  double *f_Hz;    /* signed frequency */
+  ko_mode_type *type;
+  double *z_share;  /* share of translational kinetic energy in z (0..1) */
+  double *symmetry; /* z-field symmetry about the x-z plane: +1 sym, -1 antisym */
+  double *phi;     /* 6 n_nodes x n column-major, mass-normalised (1/sqrt(kg)) */
+  size_t n_free;   /* reduced DOFs of the eigenproblem */
+  double max_residual;
+  double seconds;  /* wall time of assembly + eigen-solve */
+} ko_modes;
+
+/* Modal analysis of frame f (DESIGN.md 3.4): bare frame (lumped masses with
+ * bare == 0 left out unless with_body), free-free unless supports are given.
+ * Builds a ko_fem with opt.mass = 1, solves with ko_eigs_solve, expands the
+ * shapes to full vectors and classifies each mode (docs/modes.md).  opt may
+ * be NULL (20 elastic modes, free-free).  Free with ko_modes_destroy. */
+ko_status ko_modes_compute(const ko_frame *f, const ko_modes_options *opt, ko_modes **out,
+                           ko_ctx *ctx);
+void ko_modes_destroy(ko_modes **m);
+
+/* Accelerance by modal superposition (docs/modes.md):
+ *   A(w) = sum_k -w^2 phi_k(r) phi_k(e) / (w_k^2 - w^2 + 2 i zeta w_k w)
+ * (m/s^2 per N).  omega_k (rad/s, 0 for a rigid-body mode: its term is the
+ * mass line phi_k(r) phi_k(e)), phi_r[k], phi_e[k] the mass-normalised shapes
+ * at the response and excitation DOFs.  re[i], im[i] at f_Hz[i].  KO_ERR_INPUT
+ * on a negative zeta or a non-finite frequency. */
+ko_status ko_frf_modal(size_t n_modes, const double *omega_rad_per_s, const double *phi_r,
+                       const double *phi_e, double zeta, const double *f_Hz, size_t n_f,
+                       double *re, double *im, ko_ctx *ctx);
+/* Accelerance of frame DOF (resp_node, resp_dir) to a unit force at
+ * (exc_node, exc_dir), dir 0..2 = x, y, z, from modes m (rigid-body modes as
+ * mass lines).  KO_ERR_INPUT on a bad node or direction. */
+ko_status ko_frf_compute(const ko_modes *m, int resp_node, int resp_dir, int exc_node,
+                         int exc_dir, double zeta, const double *f_Hz, size_t n_f,
+                         double *re, double *im, ko_ctx *ctx);
+
 #endif
