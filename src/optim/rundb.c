@@ -1,0 +1,433 @@
+/* The run database: SQLite in WAL mode, one transaction per evaluation, so a
+ * run killed at any moment leaves every finished evaluation on disk and a
+ * resumed run can replay them.  Schema and meaning in docs/run-database.md.
+ * Design vectors and constraint values are stored twice: as JSON for people
+ * and as raw IEEE-754 bytes for a bit-exact replay. */
+#include "optim/optim.h"
+
+#include <jansson.h>
+#include <math.h>
+#include <nlopt.h>
+#include <sqlite3.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+struct ko_rundb {
+  sqlite3 *db;
+  sqlite3_stmt *ins_eval;
+  char path[KO_OPT_PATH_MAX];
+};
+
+static const char schema[] =
+    "CREATE TABLE IF NOT EXISTS runs ("
+    " id INTEGER PRIMARY KEY,"
+    " run_key TEXT NOT NULL UNIQUE,"
+    " inputs_hash TEXT NOT NULL,"
+    " problem_path TEXT NOT NULL,"
+    " problem_text TEXT NOT NULL,"
+    " model TEXT NOT NULL,"
+    " objective TEXT NOT NULL,"
+    " algorithm TEXT NOT NULL,"
+    " local_algorithm TEXT,"
+    " seed INTEGER NOT NULL,"
+    " maxeval INTEGER NOT NULL,"
+    " maxtime_s REAL, xtol_rel REAL, ftol_rel REAL, population INTEGER,"
+    " n_subs INTEGER NOT NULL,"
+    " var_names TEXT NOT NULL,"
+    " constraint_names TEXT NOT NULL,"
+    " metric_names TEXT NOT NULL,"
+    " program_version TEXT NOT NULL,"
+    " started TEXT NOT NULL,"
+    " ended TEXT,"
+    " status TEXT NOT NULL);"
+    "CREATE TABLE IF NOT EXISTS subproblems ("
+    " run_id INTEGER NOT NULL REFERENCES runs(id),"
+    " sub INTEGER NOT NULL,"
+    " label TEXT NOT NULL,"
+    " seed INTEGER NOT NULL,"
+    " nlopt_code INTEGER, nlopt_text TEXT,"
+    " status TEXT NOT NULL,"
+    " best_seq INTEGER, best_objective REAL, best_x TEXT,"
+    " n_evals INTEGER NOT NULL,"
+    " ended TEXT NOT NULL,"
+    " PRIMARY KEY (run_id, sub));"
+    "CREATE TABLE IF NOT EXISTS evaluations ("
+    " run_id INTEGER NOT NULL REFERENCES runs(id),"
+    " sub INTEGER NOT NULL,"
+    " seq INTEGER NOT NULL,"
+    " phase TEXT NOT NULL,"
+    " x TEXT NOT NULL,"
+    " x_bits BLOB NOT NULL,"
+    " objective REAL,"
+    " penalised REAL NOT NULL,"
+    " constraints TEXT NOT NULL,"
+    " constraint_bits BLOB,"
+    " metrics TEXT NOT NULL,"
+    " feasible INTEGER NOT NULL,"
+    " status TEXT NOT NULL,"
+    " message TEXT,"
+    " wall_s REAL,"
+    " created TEXT NOT NULL,"
+    " PRIMARY KEY (run_id, sub, seq));";
+
+#define NOW_SQL "strftime('%Y-%m-%dT%H:%M:%fZ','now')"
+
+static ko_status db_fail(ko_rundb *db, ko_ctx *ctx, const char *what) {
+  return ko_fail(ctx, KO_ERR_IO, "run database %s: %s: %s", db->path, what,
+                 db->db ? sqlite3_errmsg(db->db) : "cannot open");
+}
+
+ko_status ko_rundb_open(const char *path, ko_rundb **out, ko_ctx *ctx) {
+  *out = NULL;
+  ko_rundb *db = ko_calloc(ctx, 1, sizeof *db);
+  if (!db) return ctx->status;
+  snprintf(db->path, sizeof db->path, "%s", path);
+  ko_status s = KO_OK;
+  if (sqlite3_open_v2(path, &db->db, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, NULL) !=
+      SQLITE_OK) {
+    s = db_fail(db, ctx, "cannot open");
+    goto fail;
+  }
+  sqlite3_busy_timeout(db->db, 10000);
+  /* WAL keeps readers (kartopt pareto, sqlite3) off the writer's back;
+   * synchronous=NORMAL in WAL mode loses no committed transaction when the
+   * process is killed, only possibly the last ones on a power cut, which a
+   * resume then recomputes. */
+  char *err = NULL;
+  if (sqlite3_exec(db->db, "PRAGMA journal_mode=WAL; PRAGMA synchronous=NORMAL;", NULL, NULL,
+                   &err) != SQLITE_OK ||
+      sqlite3_exec(db->db, schema, NULL, NULL, &err) != SQLITE_OK) {
+    s = ko_fail(ctx, KO_ERR_IO, "run database %s: %s", path, err ? err : "schema");
+    sqlite3_free(err);
+    goto fail;
+  }
+  if (sqlite3_prepare_v2(db->db,
+                         "INSERT INTO evaluations (run_id, sub, seq, phase, x, x_bits, "
+                         "objective, penalised, constraints, constraint_bits, metrics, "
+                         "feasible, status, message, wall_s, created) VALUES "
+                         "(?,?,?,?,?,?,?,?,?,?,?,?,?,?,?," NOW_SQL ")",
+                         -1, &db->ins_eval, NULL) != SQLITE_OK) {
+    s = db_fail(db, ctx, "prepare");
+    goto fail;
+  }
+  *out = db;
+  return KO_OK;
+fail:
+  ko_rundb_close(&db);
+  return s;
+}
+
+void ko_rundb_close(ko_rundb **pdb) {
+  if (!pdb || !*pdb) return;
+  ko_rundb *db = *pdb;
+  if (db->ins_eval) sqlite3_finalize(db->ins_eval);
+  if (db->db) sqlite3_close(db->db);
+  ko_free(db);
+  *pdb = NULL;
+}
+
+/* JSON text of a vector (17 significant digits: round-trips doubles);
+ * non-finite entries are null.  Caller frees with free(). */
+static char *json_vector(const double *v, size_t n) {
+  json_t *a = json_array();
+  for (size_t i = 0; i < n; i++)
+    json_array_append_new(a, isfinite(v[i]) ? json_real(v[i]) : json_null());
+  char *s = json_dumps(a, JSON_COMPACT | JSON_REAL_PRECISION(17));
+  json_decref(a);
+  return s;
+}
+
+static char *json_names(const char *const *names, size_t n) {
+  json_t *a = json_array();
+  for (size_t i = 0; i < n; i++) json_array_append_new(a, json_string(names[i]));
+  char *s = json_dumps(a, JSON_COMPACT);
+  json_decref(a);
+  return s;
+}
+
+ko_status ko_rundb_begin_run(ko_rundb *db, const ko_problem *p, const ko_evaluator *ev,
+                             long long *run_id, int *resumed, ko_ctx *ctx) {
+  char settings[1024], key[65];
+  const ko_algorithm_spec *a = &p->alg;
+  snprintf(settings, sizeof settings,
+           "%s|alg=%d|local=%d|maxeval=%ld|maxtime=%.17g|xtol=%.17g|ftol=%.17g|pop=%ld|"
+           "seed=%lu",
+           p->inputs_hash, a->algorithm, a->local_algorithm, a->maxeval, a->maxtime_s,
+           a->xtol_rel, a->ftol_rel, a->population, a->seed);
+  ko_sha256_hex(settings, strlen(settings), key);
+  *resumed = 0;
+  *run_id = -1;
+  sqlite3_stmt *q = NULL;
+  ko_status s = KO_OK;
+  if (sqlite3_prepare_v2(db->db, "SELECT id FROM runs WHERE run_key = ?", -1, &q, NULL) !=
+      SQLITE_OK)
+    return db_fail(db, ctx, "query");
+  sqlite3_bind_text(q, 1, key, -1, SQLITE_TRANSIENT);
+  int rc = sqlite3_step(q);
+  if (rc == SQLITE_ROW) {
+    *run_id = sqlite3_column_int64(q, 0);
+    *resumed = 1;
+  } else if (rc != SQLITE_DONE) {
+    s = db_fail(db, ctx, "query");
+  }
+  sqlite3_finalize(q);
+  if (s) return s;
+  if (*resumed) {
+    if (sqlite3_prepare_v2(db->db, "UPDATE runs SET status = 'running', ended = NULL WHERE id = ?",
+                           -1, &q, NULL) != SQLITE_OK)
+      return db_fail(db, ctx, "update");
+    sqlite3_bind_int64(q, 1, *run_id);
+    if (sqlite3_step(q) != SQLITE_DONE) s = db_fail(db, ctx, "update");
+    sqlite3_finalize(q);
+    return s;
+  }
+  const char **vnames = ko_calloc(ctx, p->n_vars ? p->n_vars : 1, sizeof *vnames);
+  if (!vnames) return ctx->status;
+  for (size_t i = 0; i < p->n_vars; i++) vnames[i] = p->vars[i].name;
+  char *jv = json_names(vnames, p->n_vars);
+  char *jc = json_names(ev->constraint_names, ev->n_constraints);
+  char *jm = json_names(ev->metric_names, ev->n_metrics);
+  ko_free(vnames);
+  if (sqlite3_prepare_v2(
+          db->db,
+          "INSERT INTO runs (run_key, inputs_hash, problem_path, problem_text, model, objective, "
+          "algorithm, local_algorithm, seed, maxeval, maxtime_s, xtol_rel, ftol_rel, population, "
+          "n_subs, var_names, constraint_names, metric_names, program_version, started, status) "
+          "VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?," NOW_SQL ",'running')",
+          -1, &q, NULL) != SQLITE_OK) {
+    s = db_fail(db, ctx, "insert run");
+    goto out;
+  }
+  sqlite3_bind_text(q, 1, key, -1, SQLITE_TRANSIENT);
+  sqlite3_bind_text(q, 2, p->inputs_hash, -1, SQLITE_TRANSIENT);
+  sqlite3_bind_text(q, 3, p->path, -1, SQLITE_TRANSIENT);
+  sqlite3_bind_text(q, 4, p->text ? p->text : "", -1, SQLITE_TRANSIENT);
+  sqlite3_bind_text(q, 5, p->model == KO_MODEL_ANALYTIC ? "analytic" : "kart", -1,
+                    SQLITE_STATIC);
+  sqlite3_bind_text(q, 6, p->n_objectives ? ko_objective_name(p->objectives[0].kind) : "", -1,
+                    SQLITE_TRANSIENT);
+  sqlite3_bind_text(q, 7, ko_opt_algorithm_name(a->algorithm), -1, SQLITE_TRANSIENT);
+  if (a->local_algorithm >= 0)
+    sqlite3_bind_text(q, 8, ko_opt_algorithm_name(a->local_algorithm), -1, SQLITE_TRANSIENT);
+  else
+    sqlite3_bind_null(q, 8);
+  sqlite3_bind_int64(q, 9, (sqlite3_int64)a->seed);
+  sqlite3_bind_int64(q, 10, a->maxeval);
+  sqlite3_bind_double(q, 11, a->maxtime_s);
+  sqlite3_bind_double(q, 12, a->xtol_rel);
+  sqlite3_bind_double(q, 13, a->ftol_rel);
+  sqlite3_bind_int64(q, 14, a->population);
+  sqlite3_bind_int64(q, 15, (sqlite3_int64)ko_problem_n_subs(p));
+  sqlite3_bind_text(q, 16, jv ? jv : "[]", -1, SQLITE_TRANSIENT);
+  sqlite3_bind_text(q, 17, jc ? jc : "[]", -1, SQLITE_TRANSIENT);
+  sqlite3_bind_text(q, 18, jm ? jm : "[]", -1, SQLITE_TRANSIENT);
+  sqlite3_bind_text(q, 19, "kartopt 0.1.0", -1, SQLITE_STATIC);
+  if (sqlite3_step(q) != SQLITE_DONE)
+    s = db_fail(db, ctx, "insert run");
+  else
+    *run_id = sqlite3_last_insert_rowid(db->db);
+out:
+  if (q) sqlite3_finalize(q);
+  free(jv);
+  free(jc);
+  free(jm);
+  return s;
+}
+
+ko_status ko_rundb_end_run(ko_rundb *db, long long run_id, const char *status, ko_ctx *ctx) {
+  sqlite3_stmt *q = NULL;
+  if (sqlite3_prepare_v2(db->db, "UPDATE runs SET status = ?, ended = " NOW_SQL " WHERE id = ?",
+                         -1, &q, NULL) != SQLITE_OK)
+    return db_fail(db, ctx, "update run");
+  sqlite3_bind_text(q, 1, status, -1, SQLITE_TRANSIENT);
+  sqlite3_bind_int64(q, 2, run_id);
+  ko_status s = sqlite3_step(q) == SQLITE_DONE ? KO_OK : db_fail(db, ctx, "update run");
+  sqlite3_finalize(q);
+  return s;
+}
+
+ko_status ko_rundb_add_eval(ko_rundb *db, long long run_id, const char *const *metric_names,
+                            const ko_eval_record *r, ko_ctx *ctx) {
+  char *jx = json_vector(r->x, r->n);
+  char *jg = json_vector(r->constraints, r->m);
+  json_t *mo = json_object();
+  for (size_t i = 0; i < r->k; i++)
+    json_object_set_new(mo, metric_names[i],
+                        isfinite(r->metrics[i]) ? json_real(r->metrics[i]) : json_null());
+  char *jm = json_dumps(mo, JSON_COMPACT | JSON_REAL_PRECISION(17) | JSON_PRESERVE_ORDER);
+  json_decref(mo);
+  ko_status s = KO_OK;
+  if (!jx || !jg || !jm) {
+    s = ko_fail(ctx, KO_ERR_NOMEM, "out of memory");
+    goto out;
+  }
+  sqlite3_stmt *q = db->ins_eval;
+  sqlite3_reset(q);
+  sqlite3_clear_bindings(q);
+  sqlite3_bind_int64(q, 1, run_id);
+  sqlite3_bind_int64(q, 2, (sqlite3_int64)r->sub);
+  sqlite3_bind_int64(q, 3, r->seq);
+  sqlite3_bind_text(q, 4, r->phase, -1, SQLITE_TRANSIENT);
+  sqlite3_bind_text(q, 5, jx, -1, SQLITE_TRANSIENT);
+  sqlite3_bind_blob(q, 6, r->x, (int)(r->n * sizeof *r->x), SQLITE_TRANSIENT);
+  if (isfinite(r->objective))
+    sqlite3_bind_double(q, 7, r->objective);
+  else
+    sqlite3_bind_null(q, 7);
+  sqlite3_bind_double(q, 8, r->penalised);
+  sqlite3_bind_text(q, 9, jg, -1, SQLITE_TRANSIENT);
+  if (r->m)
+    sqlite3_bind_blob(q, 10, r->constraints, (int)(r->m * sizeof *r->constraints),
+                      SQLITE_TRANSIENT);
+  else
+    sqlite3_bind_null(q, 10);
+  sqlite3_bind_text(q, 11, jm, -1, SQLITE_TRANSIENT);
+  sqlite3_bind_int(q, 12, r->feasible);
+  sqlite3_bind_text(q, 13, ko_status_token(r->status), -1, SQLITE_STATIC);
+  sqlite3_bind_text(q, 14, r->message ? r->message : "", -1, SQLITE_TRANSIENT);
+  sqlite3_bind_double(q, 15, r->wall_s);
+  /* a single INSERT is its own transaction in autocommit mode */
+  if (sqlite3_step(q) != SQLITE_DONE) s = db_fail(db, ctx, "insert evaluation");
+  sqlite3_reset(q);
+out:
+  free(jx);
+  free(jg);
+  free(jm);
+  return s;
+}
+
+void ko_eval_cache_free(ko_eval_cache *c) {
+  if (!c) return;
+  for (size_t i = 0; i < c->n; i++) {
+    ko_free(c->items[i].x);
+    ko_free(c->items[i].constraints);
+    ko_free(c->items[i].metrics);
+  }
+  ko_free(c->items);
+  memset(c, 0, sizeof *c);
+}
+
+static ko_status status_from_token(const char *t) {
+  static const ko_status all[] = {KO_OK, KO_ERR_INPUT, KO_ERR_USAGE, KO_ERR_IO,
+                                  KO_ERR_NOMEM, KO_ERR_MECHANISM, KO_ERR_NOT_SPD,
+                                  KO_ERR_SOLVER, KO_ERR_ROLLOVER, KO_ERR_NUMERIC,
+                                  KO_ERR_NOT_CONVERGED, KO_ERR_INTERRUPTED,
+                                  KO_ERR_INFEASIBLE, KO_ERR_INTERNAL};
+  for (size_t i = 0; i < sizeof all / sizeof all[0]; i++)
+    if (t && !strcmp(t, ko_status_token(all[i]))) return all[i];
+  return KO_ERR_INTERNAL;
+}
+
+ko_status ko_rundb_load_cache(ko_rundb *db, long long run_id, size_t sub, size_t n_vars,
+                              size_t n_constraints, const char *const *metric_names,
+                              size_t n_metrics, ko_eval_cache *out, ko_ctx *ctx) {
+  memset(out, 0, sizeof *out);
+  out->n_vars = n_vars;
+  out->n_constraints = n_constraints;
+  out->n_metrics = n_metrics;
+  sqlite3_stmt *q = NULL;
+  if (sqlite3_prepare_v2(db->db,
+                         "SELECT seq, phase, x_bits, objective, penalised, constraint_bits, "
+                         "metrics, feasible, status FROM evaluations WHERE run_id = ? AND "
+                         "sub = ? ORDER BY seq",
+                         -1, &q, NULL) != SQLITE_OK)
+    return db_fail(db, ctx, "query evaluations");
+  sqlite3_bind_int64(q, 1, run_id);
+  sqlite3_bind_int64(q, 2, (sqlite3_int64)sub);
+  ko_status s = KO_OK;
+  size_t cap = 0;
+  int rc;
+  while ((rc = sqlite3_step(q)) == SQLITE_ROW) {
+    long long seq = sqlite3_column_int64(q, 0);
+    if (seq != (long long)out->n) {
+      s = ko_fail(ctx, KO_ERR_IO, "run database %s: evaluation %zu of run %lld is missing",
+                  db->path, out->n, run_id);
+      break;
+    }
+    if (out->n == cap) {
+      size_t nc = cap ? 2 * cap : 64;
+      if ((s = ko_grow(ctx, (void **)&out->items, cap, nc, sizeof *out->items))) break;
+      cap = nc;
+    }
+    ko_cached_eval *ce = &out->items[out->n];
+    ce->x = ko_calloc(ctx, n_vars ? n_vars : 1, sizeof *ce->x);
+    ce->constraints = ko_calloc(ctx, n_constraints ? n_constraints : 1, sizeof *ce->constraints);
+    ce->metrics = ko_calloc(ctx, n_metrics ? n_metrics : 1, sizeof *ce->metrics);
+    out->n++;
+    if (!ce->x || !ce->constraints || !ce->metrics) {
+      s = ctx->status;
+      break;
+    }
+    snprintf(ce->phase, sizeof ce->phase, "%s", (const char *)sqlite3_column_text(q, 1));
+    if ((size_t)sqlite3_column_bytes(q, 2) != n_vars * sizeof(double) ||
+        (n_constraints &&
+         (size_t)sqlite3_column_bytes(q, 5) != n_constraints * sizeof(double))) {
+      s = ko_fail(ctx, KO_ERR_IO, "run database %s: evaluation %lld has the wrong size",
+                  db->path, seq);
+      break;
+    }
+    memcpy(ce->x, sqlite3_column_blob(q, 2), n_vars * sizeof(double));
+    if (n_constraints)
+      memcpy(ce->constraints, sqlite3_column_blob(q, 5), n_constraints * sizeof(double));
+    ce->objective = sqlite3_column_type(q, 3) == SQLITE_NULL ? NAN : sqlite3_column_double(q, 3);
+    ce->penalised = sqlite3_column_double(q, 4);
+    ce->feasible = sqlite3_column_int(q, 7);
+    ce->status = status_from_token((const char *)sqlite3_column_text(q, 8));
+    json_error_t jerr;
+    json_t *mo = json_loads((const char *)sqlite3_column_text(q, 6), 0, &jerr);
+    for (size_t i = 0; i < n_metrics; i++) {
+      json_t *v = mo ? json_object_get(mo, metric_names[i]) : NULL;
+      ce->metrics[i] = v && json_is_number(v) ? json_number_value(v) : NAN;
+    }
+    json_decref(mo);
+  }
+  if (!s && rc != SQLITE_DONE) s = db_fail(db, ctx, "query evaluations");
+  sqlite3_finalize(q);
+  if (s) ko_eval_cache_free(out);
+  return s;
+}
+
+ko_status ko_rundb_put_sub(ko_rundb *db, long long run_id, const ko_sub_record *r,
+                           ko_ctx *ctx) {
+  sqlite3_stmt *q = NULL;
+  if (sqlite3_prepare_v2(db->db,
+                         "INSERT OR REPLACE INTO subproblems (run_id, sub, label, seed, "
+                         "nlopt_code, nlopt_text, status, best_seq, best_objective, best_x, "
+                         "n_evals, ended) VALUES (?,?,?,?,?,?,?,?,?,?,?," NOW_SQL ")",
+                         -1, &q, NULL) != SQLITE_OK)
+    return db_fail(db, ctx, "insert sub-problem");
+  char *jx = r->best_seq >= 0 ? json_vector(r->best_x, r->n) : NULL;
+  sqlite3_bind_int64(q, 1, run_id);
+  sqlite3_bind_int64(q, 2, (sqlite3_int64)r->sub);
+  sqlite3_bind_text(q, 3, r->label, -1, SQLITE_TRANSIENT);
+  sqlite3_bind_int64(q, 4, (sqlite3_int64)r->seed);
+  sqlite3_bind_int(q, 5, r->nlopt_code);
+  sqlite3_bind_text(q, 6, ko_opt_result_name(r->nlopt_code), -1, SQLITE_TRANSIENT);
+  sqlite3_bind_text(q, 7, r->status, -1, SQLITE_TRANSIENT);
+  if (r->best_seq >= 0) {
+    sqlite3_bind_int64(q, 8, r->best_seq);
+    sqlite3_bind_double(q, 9, r->best_objective);
+    sqlite3_bind_text(q, 10, jx ? jx : "[]", -1, SQLITE_TRANSIENT);
+  }
+  sqlite3_bind_int64(q, 11, r->n_evals);
+  ko_status s = sqlite3_step(q) == SQLITE_DONE ? KO_OK : db_fail(db, ctx, "insert sub-problem");
+  sqlite3_finalize(q);
+  free(jx);
+  return s;
+}
+
+ko_status ko_rundb_count_evals(ko_rundb *db, long long run_id, long long *n, ko_ctx *ctx) {
+  sqlite3_stmt *q = NULL;
+  if (sqlite3_prepare_v2(db->db, "SELECT count(*) FROM evaluations WHERE run_id = ?", -1, &q,
+                         NULL) != SQLITE_OK)
+    return db_fail(db, ctx, "count");
+  sqlite3_bind_int64(q, 1, run_id);
+  ko_status s = KO_OK;
+  if (sqlite3_step(q) == SQLITE_ROW)
+    *n = sqlite3_column_int64(q, 0);
+  else
+    s = db_fail(db, ctx, "count");
+  sqlite3_finalize(q);
+  return s;
+}
