@@ -1,0 +1,151 @@
+/* Tires (DESIGN.md 3.5): radial stiffness from an inflation-pressure table
+ * with speed stiffening, and the lateral/longitudinal contact forces of two
+ * models behind one small operations table: the paper's bilinear saturating
+ * model with a friction ellipse, and Pacejka's Magic Formula (Tyre and
+ * Vehicle Dynamics, 3rd ed. 2012, sec. 4.3.2) with load sensitivity and the
+ * combined-slip weighting functions G_xa, G_yk.  Equations in docs/vehicle.md. */
+#include <math.h>
+#include <string.h>
+
+#include "vehicle/vehicle.h"
+
+void ko_tire_defaults(ko_tire *t, int rear) {
+  memset(t, 0, sizeof *t);
+  t->model = KO_TIRE_MAGIC;
+  t->radius_m = 0.139;
+  t->n_table = 1;
+  t->table_pressure_Pa[0] = 0.8 * KO_BAR;
+  t->table_k_N_per_m[0] = rear ? 61.3e3 : 64.5e3;
+  t->pressure_Pa = 0.8 * KO_BAR;
+  t->speed_stiffening_s_per_m = 0.0;
+  /* Bilinear: the Magic Formula's cornering stiffness per unit load near the
+   * static load (~330 N: about 40 /rad) and its peak friction pDy1 = 1.5, so
+   * alpha_sat = 1.5 / 40 rad; load saturation at Fz0' = 896 N. */
+  t->bl_cornering_per_rad = 40.0;
+  t->bl_alpha_sat_rad = 1.5 / 40.0;
+  t->bl_fz_sat_N = 896.0;
+  t->bl_mu_x = 0.9;
+  t->bl_slip_stiffness = 20.0;
+  /* Lot & Dal Bianco 2016 (DESIGN.md 5) */
+  t->Fz0_N = 560.0;
+  t->lambda_Fz0 = 1.6;
+  t->pCy1 = rear ? 2.3 : 2.13;
+  t->pDy1 = 1.5;
+  t->pEy1 = rear ? 0.9 : 0.8;
+  t->pKy1 = rear ? 37.6 : 34.1;
+  t->pKy2 = 1.6;
+  t->pKy4 = 2.0;
+  t->pCx1 = 2.3;
+  t->pDx1 = 0.9;
+  t->pEx1 = 0.95;
+  t->pKx1 = 20.0;
+  t->pKx2 = 1.0;
+  t->pKx3 = -0.5;
+  t->rBx1 = 14.0;
+  t->rCx1 = 1.0;
+  t->rBy1 = 12.0;
+  t->rCy1 = 0.6;
+}
+
+/* k(p, v) = k_table(p) (1 + c |v|); the table is interpolated linearly and
+ * held constant beyond its ends. */
+double ko_tire_radial_stiffness(const ko_tire *t, double vx_m_per_s) {
+  size_t n = t->n_table;
+  double p = t->pressure_Pa, k;
+  if (n == 0) return 0.0;
+  if (n == 1 || p <= t->table_pressure_Pa[0]) {
+    k = t->table_k_N_per_m[0];
+  } else if (p >= t->table_pressure_Pa[n - 1]) {
+    k = t->table_k_N_per_m[n - 1];
+  } else {
+    size_t i = 1;
+    while (i < n - 1 && t->table_pressure_Pa[i] < p) i++;
+    double p0 = t->table_pressure_Pa[i - 1], p1 = t->table_pressure_Pa[i];
+    double u = (p - p0) / (p1 - p0);
+    k = t->table_k_N_per_m[i - 1] + u * (t->table_k_N_per_m[i] - t->table_k_N_per_m[i - 1]);
+  }
+  return k * (1.0 + t->speed_stiffening_s_per_m * fabs(vx_m_per_s));
+}
+
+/* ---- bilinear (paper Fig. 6) with a friction ellipse ---------------------
+ * Fz_eff = min(Fz, Fz_sat)
+ * Fy = -c_alpha Fz_eff clamp(alpha, +-alpha_sat)
+ * Fx =  Fz_eff clamp(C_kappa kappa, +-mu_x)
+ * if (Fx/Fx_max)^2 + (Fy/Fy_max)^2 > 1 both are scaled onto the ellipse,
+ * Fx_max = mu_x Fz_eff, Fy_max = c_alpha alpha_sat Fz_eff. */
+static void bilinear_forces(const ko_tire *t, double Fz, double alpha, double kappa,
+                            double *Fx, double *Fy) {
+  double fz = Fz < t->bl_fz_sat_N ? Fz : t->bl_fz_sat_N;
+  double a = alpha, as = t->bl_alpha_sat_rad;
+  if (a > as) a = as;
+  if (a < -as) a = -as;
+  double fy = -t->bl_cornering_per_rad * fz * a;
+  double sx = t->bl_slip_stiffness * kappa, mx = t->bl_mu_x;
+  if (sx > mx) sx = mx;
+  if (sx < -mx) sx = -mx;
+  double fx = fz * sx;
+  double fymax = t->bl_cornering_per_rad * as * fz, fxmax = mx * fz;
+  double e = 0.0;
+  if (fxmax > 0) e += (fx / fxmax) * (fx / fxmax);
+  if (fymax > 0) e += (fy / fymax) * (fy / fymax);
+  if (e > 1.0) {
+    double r = sqrt(e);
+    fx /= r;
+    fy /= r;
+  }
+  *Fx = fx;
+  *Fy = fy;
+}
+
+/* ---- Magic Formula (Pacejka 2012, eqs. 4.E1-4.E67 without camber, shifts
+ * and turn slip; the coefficients Lot & Dal Bianco 2016 give) -------------
+ * Fz0' = lambda_Fz0 Fz0, dfz = (Fz - Fz0')/Fz0'
+ * lateral:  Dy = pDy1 Fz, Cy = pCy1, Ky = pKy1 Fz0' sin(pKy4 atan(Fz/(pKy2 Fz0'))),
+ *           By = Ky/(Cy Dy), Ey = pEy1,
+ *           Fy0 = -Dy sin(Cy atan(By a - Ey (By a - atan(By a))))   (a>0: Fy<0)
+ * longit.:  Dx = pDx1 Fz, Cx = pCx1, Kx = Fz (pKx1 + pKx2 dfz) exp(pKx3 dfz),
+ *           Bx = Kx/(Cx Dx), Ex = pEx1,
+ *           Fx0 = Dx sin(Cx atan(Bx k - Ex (Bx k - atan(Bx k))))
+ * combined: G_xa = cos(rCx1 atan(rBx1 a)), G_yk = cos(rCy1 atan(rBy1 k)),
+ *           Fx = G_xa Fx0, Fy = G_yk Fy0. */
+static double mf_curve(double B, double C, double D, double E, double s) {
+  double Bs = B * s;
+  return D * sin(C * atan(Bs - E * (Bs - atan(Bs))));
+}
+
+static void magic_forces(const ko_tire *t, double Fz, double alpha, double kappa,
+                         double *Fx, double *Fy) {
+  double fz0 = t->lambda_Fz0 * t->Fz0_N;
+  double dfz = fz0 > 0 ? (Fz - fz0) / fz0 : 0.0;
+  double fy0 = 0.0, fx0 = 0.0;
+  double Dy = t->pDy1 * Fz, Cy = t->pCy1;
+  double Ky = (t->pKy2 * fz0 > 0)
+                  ? t->pKy1 * fz0 * sin(t->pKy4 * atan(Fz / (t->pKy2 * fz0)))
+                  : 0.0;
+  if (Dy > 0 && Cy != 0 && Ky != 0) fy0 = -mf_curve(Ky / (Cy * Dy), Cy, Dy, t->pEy1, alpha);
+  double Dx = t->pDx1 * Fz, Cx = t->pCx1;
+  double Kx = Fz * (t->pKx1 + t->pKx2 * dfz) * exp(t->pKx3 * dfz);
+  if (Dx > 0 && Cx != 0 && Kx != 0) fx0 = mf_curve(Kx / (Cx * Dx), Cx, Dx, t->pEx1, kappa);
+  double Gxa = cos(t->rCx1 * atan(t->rBx1 * alpha));
+  double Gyk = cos(t->rCy1 * atan(t->rBy1 * kappa));
+  *Fx = Gxa * fx0;
+  *Fy = Gyk * fy0;
+}
+
+typedef void (*tire_force_fn)(const ko_tire *, double, double, double, double *, double *);
+static const tire_force_fn tire_models[] = {
+    [KO_TIRE_BILINEAR] = bilinear_forces,
+    [KO_TIRE_MAGIC] = magic_forces,
+};
+
+void ko_tire_forces(const ko_tire *t, double Fz_N, double slip_angle_rad, double slip_ratio,
+                    double *Fx_N, double *Fy_N) {
+  double fx = 0.0, fy = 0.0;
+  if (Fz_N > 0 && isfinite(Fz_N) && isfinite(slip_angle_rad) && isfinite(slip_ratio) &&
+      (unsigned)t->model < sizeof tire_models / sizeof tire_models[0])
+    tire_models[t->model](t, Fz_N, slip_angle_rad, slip_ratio, &fx, &fy);
+  if (!isfinite(fx)) fx = 0.0;
+  if (!isfinite(fy)) fy = 0.0;
+  *Fx_N = fx;
+  *Fy_N = fy;
+}

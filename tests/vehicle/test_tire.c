@@ -1,0 +1,158 @@
+/* Tires: the Magic Formula against its defining quantities evaluated
+ * independently (peak D, cornering and slip stiffness B C D, combined-slip
+ * weights), the bilinear model's saturation points and friction ellipse,
+ * zero-load behaviour, odd symmetry, and the radial-stiffness table. */
+#include <math.h>
+
+#include "test_util.h"
+#include "vehicle/vehicle.h"
+
+static double fy_of(const ko_tire *t, double fz, double a, double k) {
+  double fx, fy;
+  ko_tire_forces(t, fz, a, k, &fx, &fy);
+  return fy;
+}
+static double fx_of(const ko_tire *t, double fz, double a, double k) {
+  double fx, fy;
+  ko_tire_forces(t, fz, a, k, &fx, &fy);
+  return fx;
+}
+
+static void test_magic(void) {
+  for (int rear = 0; rear < 2; rear++) {
+    ko_tire t;
+    ko_tire_defaults(&t, rear);
+    KO_CHECK(t.model == KO_TIRE_MAGIC);
+    const double fz0p = 1.6 * 560.0; /* Fz0' = lambda_Fz0 Fz0 */
+    const double loads[] = {150.0, 330.0, 600.0, 900.0};
+    for (size_t i = 0; i < sizeof loads / sizeof loads[0]; i++) {
+      double fz = loads[i];
+      /* cornering stiffness: dFy/dalpha at 0 = -Ky, Ky = pKy1 Fz0' sin(pKy4 atan(Fz/(pKy2 Fz0'))) */
+      double Ky = (rear ? 37.6 : 34.1) * fz0p * sin(2.0 * atan(fz / (1.6 * fz0p)));
+      double h = 1e-6;
+      double dfy = (fy_of(&t, fz, h, 0) - fy_of(&t, fz, -h, 0)) / (2 * h);
+      KO_CHECK_CLOSE(dfy, -Ky, 1e-6, 0);
+      /* peak lateral force = Dy = pDy1 Fz (C > 1, so the curve has a peak) */
+      double peak = 0, apeak = 0;
+      for (double a = 0; a < 0.5; a += 1e-5) {
+        double f = -fy_of(&t, fz, a, 0);
+        if (f > peak) { peak = f; apeak = a; }
+      }
+      KO_CHECK_CLOSE(peak, 1.5 * fz, 1e-7, 0);
+      /* peak at C atan(B a - E (B a - atan(B a))) = pi/2 */
+      double C = rear ? 2.3 : 2.13, E = rear ? 0.9 : 0.8, B = Ky / (C * 1.5 * fz);
+      double x = B * apeak;
+      KO_CHECK_CLOSE(C * atan(x - E * (x - atan(x))), KO_PI / 2, 1e-3, 0);
+      /* longitudinal slip stiffness Kx = Fz (pKx1 + pKx2 dfz) exp(pKx3 dfz) */
+      double dfz = (fz - fz0p) / fz0p;
+      double Kx = fz * (20.0 + 1.0 * dfz) * exp(-0.5 * dfz);
+      double dfx = (fx_of(&t, fz, 0, h) - fx_of(&t, fz, 0, -h)) / (2 * h);
+      KO_CHECK_CLOSE(dfx, Kx, 1e-6, 0);
+      /* peak longitudinal force Dx = pDx1 Fz */
+      double pk = 0;
+      for (double k = 0; k < 1.0; k += 1e-5) pk = fmax(pk, fx_of(&t, fz, 0, k));
+      KO_CHECK_CLOSE(pk, 0.9 * fz, 1e-7, 0);
+      /* a point evaluated from the formula by hand: alpha = 3 deg */
+      double a = 3 * KO_DEG, Ba = B * a;
+      double want = -1.5 * fz * sin(C * atan(Ba - E * (Ba - atan(Ba))));
+      KO_CHECK_CLOSE(fy_of(&t, fz, a, 0), want, 1e-12, 0);
+      /* combined slip weights G_yk = cos(rCy1 atan(rBy1 k)), G_xa = cos(rCx1 atan(rBx1 a)) */
+      double k = 0.05;
+      KO_CHECK_CLOSE(fy_of(&t, fz, a, k), want * cos(0.6 * atan(12.0 * k)), 1e-12, 0);
+      double fxk = fx_of(&t, fz, 0, k);
+      KO_CHECK_CLOSE(fx_of(&t, fz, a, k), fxk * cos(1.0 * atan(14.0 * a)), 1e-12, 0);
+      /* odd symmetry */
+      for (double s = -0.3; s <= 0.3; s += 0.05) {
+        KO_CHECK_CLOSE(fy_of(&t, fz, -s, 0.02), -fy_of(&t, fz, s, 0.02), 1e-13, 1e-12);
+        KO_CHECK_CLOSE(fx_of(&t, fz, 0.02, -s), -fx_of(&t, fz, 0.02, s), 1e-13, 1e-12);
+      }
+    }
+  }
+}
+
+static void test_zero_load(void) {
+  ko_tire t;
+  for (int m = 0; m < 2; m++) {
+    ko_tire_defaults(&t, 1);
+    t.model = m ? KO_TIRE_MAGIC : KO_TIRE_BILINEAR;
+    const double fz[] = {0.0, -10.0, 1e-300, 1e-12};
+    for (size_t i = 0; i < 4; i++) {
+      double fx = 1, fy = 1;
+      ko_tire_forces(&t, fz[i], 0.2, 0.1, &fx, &fy);
+      KO_CHECK(isfinite(fx) && isfinite(fy));
+      KO_CHECK(fabs(fx) <= 2 * fmax(fz[i], 0) && fabs(fy) <= 2 * fmax(fz[i], 0));
+    }
+    double fx, fy;
+    ko_tire_forces(&t, 0.0, 0.2, 0.1, &fx, &fy);
+    KO_CHECK(fx == 0.0 && fy == 0.0);
+    ko_tire_forces(&t, 300.0, NAN, 0.1, &fx, &fy);
+    KO_CHECK(fx == 0.0 && fy == 0.0);
+    ko_tire_forces(&t, 300.0, 1e6, -1e6, &fx, &fy);
+    KO_CHECK(isfinite(fx) && isfinite(fy));
+  }
+}
+
+static void test_bilinear(void) {
+  ko_tire t;
+  ko_tire_defaults(&t, 0);
+  t.model = KO_TIRE_BILINEAR;
+  t.bl_cornering_per_rad = 30.0;
+  t.bl_alpha_sat_rad = 0.05;
+  t.bl_fz_sat_N = 800.0;
+  t.bl_mu_x = 1.0;
+  t.bl_slip_stiffness = 20.0;
+  /* linear region: Fy = -c Fz alpha */
+  KO_CHECK_CLOSE(fy_of(&t, 400, 0.02, 0), -30.0 * 400 * 0.02, 1e-14, 0);
+  /* slip-angle saturation: constant beyond alpha_sat, continuous at it */
+  KO_CHECK_CLOSE(fy_of(&t, 400, 0.05, 0), -30.0 * 400 * 0.05, 1e-14, 0);
+  KO_CHECK_CLOSE(fy_of(&t, 400, 0.2, 0), -30.0 * 400 * 0.05, 1e-14, 0);
+  KO_CHECK_CLOSE(fy_of(&t, 400, -0.2, 0), 30.0 * 400 * 0.05, 1e-14, 0);
+  /* load saturation: no more force beyond Fz_sat */
+  KO_CHECK_CLOSE(fy_of(&t, 1200, 0.02, 0), -30.0 * 800 * 0.02, 1e-14, 0);
+  KO_CHECK_CLOSE(fy_of(&t, 800, 0.02, 0), fy_of(&t, 1000, 0.02, 0), 1e-14, 0);
+  /* longitudinal: Fx = Fz C_k kappa up to mu_x Fz */
+  KO_CHECK_CLOSE(fx_of(&t, 400, 0, 0.02), 400 * 20.0 * 0.02, 1e-14, 0);
+  KO_CHECK_CLOSE(fx_of(&t, 400, 0, 0.3), 400 * 1.0, 1e-14, 0);
+  /* friction ellipse: both saturated gives a point on the ellipse */
+  double fx, fy;
+  ko_tire_forces(&t, 400, 0.1, 0.2, &fx, &fy);
+  double fxm = 400.0, fym = 30.0 * 400 * 0.05;
+  KO_CHECK_CLOSE((fx / fxm) * (fx / fxm) + (fy / fym) * (fy / fym), 1.0, 1e-12, 0);
+  KO_CHECK_CLOSE(fx / fy, 400.0 / -600.0, 1e-12, 0); /* direction kept */
+  /* inside the ellipse: untouched */
+  ko_tire_forces(&t, 400, 0.01, 0.01, &fx, &fy);
+  KO_CHECK_CLOSE(fx, 400 * 20.0 * 0.01, 1e-14, 0);
+  KO_CHECK_CLOSE(fy, -30.0 * 400 * 0.01, 1e-14, 0);
+}
+
+static void test_radial(void) {
+  ko_tire t;
+  ko_tire_defaults(&t, 0);
+  KO_CHECK_CLOSE(ko_tire_radial_stiffness(&t, 0), 64.5e3, 1e-15, 0);
+  ko_tire_defaults(&t, 1);
+  KO_CHECK_CLOSE(ko_tire_radial_stiffness(&t, 10), 61.3e3, 1e-15, 0);
+  t.n_table = 3;
+  t.table_pressure_Pa[0] = 0.4e5; t.table_k_N_per_m[0] = 40e3;
+  t.table_pressure_Pa[1] = 0.6e5; t.table_k_N_per_m[1] = 50e3;
+  t.table_pressure_Pa[2] = 1.0e5; t.table_k_N_per_m[2] = 70e3;
+  t.pressure_Pa = 0.5e5;
+  KO_CHECK_CLOSE(ko_tire_radial_stiffness(&t, 0), 45e3, 1e-14, 0);
+  t.pressure_Pa = 0.9e5;
+  KO_CHECK_CLOSE(ko_tire_radial_stiffness(&t, 0), 65e3, 1e-14, 0);
+  t.pressure_Pa = 0.6e5;
+  KO_CHECK_CLOSE(ko_tire_radial_stiffness(&t, 0), 50e3, 1e-14, 0);
+  t.pressure_Pa = 0.2e5; /* held at the ends */
+  KO_CHECK_CLOSE(ko_tire_radial_stiffness(&t, 0), 40e3, 1e-14, 0);
+  t.pressure_Pa = 1.5e5;
+  KO_CHECK_CLOSE(ko_tire_radial_stiffness(&t, 0), 70e3, 1e-14, 0);
+  t.speed_stiffening_s_per_m = 0.002; /* k (1 + c |v|) */
+  KO_CHECK_CLOSE(ko_tire_radial_stiffness(&t, -20), 70e3 * 1.04, 1e-14, 0);
+}
+
+int main(void) {
+  test_magic();
+  test_zero_load();
+  test_bilinear();
+  test_radial();
+  return ko_test_result();
+}
