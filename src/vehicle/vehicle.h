@@ -148,4 +148,194 @@ ko_status ko_load_transfer_set_tires(ko_load_transfer *lt, const double k_tire_N
 ko_status ko_load_transfer_solve(ko_load_transfer *lt, double ax, double ay,
                                  const double s_m[4], ko_wheel_loads *out, ko_ctx *ctx);
 
+/* ===== Equations of motion, maneuvers, metrics (DESIGN.md 3.8-3.9) ========
+ * Owner: the dynamic part (eom.c, maneuver.c, simulate.c, metrics.c); the
+ * equations, the integrator, the driver model and every metric are written
+ * out with their sources in docs/dynamics.md.
+ *
+ * Use (one workspace per candidate, many runs):
+ *   ko_sim *sim;  ko_sim_create(&veh, hc.C_m_per_N, &sim, ctx);
+ *   ko_metrics m; ko_sim_run(sim, &maneuver, &m, NULL, ctx);   // no history
+ *   ko_sim_set_chassis(sim, next_C_ch, ctx);                   // next candidate
+ *   ko_sim_destroy(&sim);
+ * ko_sim_run returns KO_OK when the maneuver ran to its end; KO_ERR_ROLLOVER
+ * (two wheels or fewer on the ground), KO_ERR_NUMERIC (a non-finite state) or
+ * KO_ERR_NOT_CONVERGED (algebraic loop) stop the run: the metrics then hold
+ * what was reached and metrics.status that code, and ctx the message. */
+
+typedef enum { KO_INTEGRATOR_RK4 = 0, KO_INTEGRATOR_EULER = 1 } ko_integrator;
+/* How the steering command reaches the front wheels. */
+typedef enum {
+  KO_STEER_LINKAGE = 0,  /* the four-bar of each side (ko_steering_wheel_angles) */
+  KO_STEER_PARALLEL = 1, /* both wheels at the same angle (no Ackermann) */
+} ko_steer_model;
+/* What a prescribed steer angle is. */
+typedef enum {
+  KO_STEER_AT_WHEEL = 0,          /* mean front road-wheel angle */
+  KO_STEER_AT_STEERING_WHEEL = 1, /* steering-wheel angle (parallel: ratio 1) */
+} ko_steer_input;
+
+typedef struct ko_sim_options {
+  double dt_s;              /* fixed step (default 1e-3) */
+  ko_integrator integrator; /* default RK4 */
+  int lag;                  /* 1: loads from the previous step's accelerations */
+  double loop_tol_m_per_s2; /* fixed-point tolerance on a_x, a_y (default 1e-6) */
+  int loop_max_iter;        /* default 50 */
+  int paper_mode;           /* -1: as the vehicle says; 0 or 1: override */
+  double speed_gain_per_s;  /* speed control F = m k (v_ref - v_x) (default 4) */
+  ko_steer_model steer_model;
+  int speed_stiffening;     /* 1: tire radial stiffness follows the speed */
+  double min_speed_m_per_s; /* floor of the slip denominators (default 1) */
+} ko_sim_options;
+void ko_sim_options_default(ko_sim_options *o);
+
+/* ----- Maneuvers (objectives/maneuvers/NAME.yaml, ko_io_read_maneuver) ----- */
+typedef enum {
+  KO_MANEUVER_SINE = 0,   /* sine steer at constant target speed */
+  KO_MANEUVER_TABLE = 1,  /* prescribed steer and speed tables, named phases */
+  KO_MANEUVER_CORNER = 2, /* closed loop: path, driver, fastest corner speed */
+  KO_MANEUVER_CIRCLE = 3, /* constant radius, slowly rising speed */
+} ko_maneuver_kind;
+
+typedef enum {
+  KO_PHASE_OTHER = 0, KO_PHASE_BRAKING = 1, KO_PHASE_CORNERING = 2,
+  KO_PHASE_ACCELERATION = 3,
+} ko_phase_role;
+
+enum { KO_MANEUVER_TABLE_MAX = 256, KO_MANEUVER_PHASES_MAX = 8 };
+
+typedef struct ko_phase {
+  char name[KO_NAME_MAX];
+  ko_phase_role role;
+  double t0_s, t1_s; /* time window (table maneuvers) */
+} ko_phase;
+
+/* Corner path (closed loop): entry straight along +x from the origin, an arc
+ * of radius R through angle (> 0 turns left), an exit straight. */
+typedef struct ko_corner_path {
+  double entry_m, radius_m, angle_rad, exit_m, track_width_m;
+} ko_corner_path;
+
+typedef struct ko_maneuver {
+  char name[KO_NAME_MAX];
+  ko_maneuver_kind kind;
+  ko_steer_input steer_input;
+  ko_sim_options sim;
+  double duration_s;     /* open loop: end time; closed loop: time limit */
+  double speed0_m_per_s; /* initial speed (sine: also the target) */
+  /* sine: steer = A sin(2 pi (t - t0)/T) for t >= t0 (n_cycles > 0: then 0) */
+  double sine_amplitude_rad, sine_period_s, sine_start_s;
+  double sine_cycles;
+  /* table: piecewise-linear steer(t) and speed(t) */
+  size_t n_table;
+  double table_t_s[KO_MANEUVER_TABLE_MAX];
+  double table_steer_rad[KO_MANEUVER_TABLE_MAX];
+  double table_speed_m_per_s[KO_MANEUVER_TABLE_MAX];
+  ko_phase phases[KO_MANEUVER_PHASES_MAX];
+  size_t n_phases;
+  /* corner (closed loop) and circle */
+  ko_corner_path path;
+  double preview_time_s, preview_min_m; /* pure-pursuit look-ahead max(min, T v) */
+  double max_steer_rad;                 /* driver's road-wheel angle limit */
+  double brake_decel_m_per_s2;          /* speed strategy: planned braking */
+  double exit_speed_m_per_s;            /* target on the exit straight */
+  double speed_lo_m_per_s, speed_hi_m_per_s, speed_tol_m_per_s; /* bisection */
+  double gate_in_m, gate_out_m;         /* gate stations along the path */
+  double edge_margin_m;                 /* CG to track edge; < 0: half the widest track */
+  /* circle: radius path.radius_m, target speed speed0 + ramp t up to speed_end */
+  double ramp_m_per_s3, speed_end_m_per_s;
+  double fit_ay_lo_m_per_s2, fit_ay_hi_m_per_s2; /* understeer fit range */
+  double circle_max_offset_m;           /* the kart has left the circle */
+} ko_maneuver;
+/* Defaults of every field for kind (the reader starts from these). */
+void ko_maneuver_default(ko_maneuver *m, ko_maneuver_kind kind);
+
+/* ----- Metrics and time histories ----- */
+typedef struct ko_phase_metrics {
+  char name[KO_NAME_MAX];
+  ko_phase_role role;
+  double t0_s, t1_s;           /* first and last sample in the phase */
+  double peak_lateral_accel_g;
+  double min_load_N[KO_NWHEELS];
+  double lift_time_s;          /* time with any wheel off the ground */
+  double inner_rear_lift_time_s;
+} ko_phase_metrics;
+
+typedef struct ko_metrics {
+  ko_status status;
+  double t_end_s;
+  size_t n_steps;
+  double peak_lateral_accel_g;      /* max |a_y| / g over the run */
+  double peak_yaw_rate_rad_per_s;   /* max |r| */
+  /* inner rear wheel (RL turning left, RR turning right, by the sign of a_y)
+   * during the cornering phase(s) (sine, circle: the whole run) */
+  double inner_rear_lift_time_s;
+  double inner_rear_max_lift_m;
+  double inner_rear_min_load_N;
+  double min_load_N[KO_NWHEELS];    /* over the run */
+  double lift_time_not_cornering_s; /* any wheel off in braking/acceleration/other */
+  /* closed-loop corner */
+  double corner_time_s;             /* entry gate to exit gate, at corner_speed */
+  double corner_speed_m_per_s;      /* fastest speed found that stays inside */
+  int corner_speed_at_bracket;      /* 1: the bracket's upper end stayed inside */
+  double max_track_offset_m;        /* max |CG offset| from the centre line */
+  int inside_track;                 /* 1 when max offset <= half width - margin */
+  size_t n_runs;                    /* simulations made (bisection) */
+  /* circle */
+  double understeer_gradient_rad_per_m_s2; /* d delta / d a_y (fit) */
+  double max_lateral_accel_g;              /* circle: held on the circle */
+  /* algebraic loop */
+  double mean_loop_iterations;
+  size_t n_phases;
+  ko_phase_metrics phases[KO_MANEUVER_PHASES_MAX];
+} ko_metrics;
+
+/* History channels (columns), SI units as in ko_history_units. */
+enum {
+  KO_H_T, KO_H_X, KO_H_Y, KO_H_YAW, KO_H_VX, KO_H_VY, KO_H_R, KO_H_AX, KO_H_AY,
+  KO_H_STEER, KO_H_STEER_SW, KO_H_VREF, KO_H_OMEGA,
+  KO_H_FZ1, KO_H_FZ2, KO_H_FZ3, KO_H_FZ4,
+  KO_H_FY1, KO_H_FY2, KO_H_FY3, KO_H_FY4,
+  KO_H_FX3, KO_H_FX4,
+  KO_H_GAP1, KO_H_GAP2, KO_H_GAP3, KO_H_GAP4,
+  KO_H_STATION, KO_H_OFFSET,
+  KO_H_NCOLS
+};
+extern const char *const ko_history_names[KO_H_NCOLS];
+extern const char *const ko_history_units[KO_H_NCOLS];
+
+/* One row per step, row-major data[row * KO_H_NCOLS + col]; Fy in the wheel
+ * frame, Fx3/Fx4 the rear tires' longitudinal forces (paper mode: the
+ * equivalent control force, half per wheel). */
+typedef struct ko_history {
+  double *data;
+  size_t n_rows, cap_rows;
+} ko_history;
+void ko_history_free(ko_history *h); /* frees data, zeroes the struct */
+
+/* ----- The simulation workspace ----- */
+typedef struct ko_sim ko_sim;
+/* Copies v and C_ch (m/N, hub z compliance), builds the load-transfer
+ * workspace and the steering tables.  Owns everything it holds. */
+ko_status ko_sim_create(const ko_vehicle *v, const double C_ch_m_per_N[4][4], ko_sim **out,
+                        ko_ctx *ctx);
+void ko_sim_destroy(ko_sim **sim);
+/* A new chassis compliance for the next candidate (rebuilds the load transfer). */
+ko_status ko_sim_set_chassis(ko_sim *sim, const double C_ch_m_per_N[4][4], ko_ctx *ctx);
+/* Runs maneuver m (closed loop: the whole speed bisection) and fills *met.
+ * hist, when not NULL, receives the time history of the (final) run; the
+ * caller frees it with ko_history_free. */
+ko_status ko_sim_run(ko_sim *sim, const ko_maneuver *m, ko_metrics *met, ko_history *hist,
+                     ko_ctx *ctx);
+/* Runs a closed-loop corner at one given corner speed (no search). */
+ko_status ko_sim_run_corner_at(ko_sim *sim, const ko_maneuver *m, double corner_speed_m_per_s,
+                               ko_metrics *met, ko_history *hist, ko_ctx *ctx);
+/* Corner path geometry: centre-line point and heading at station s (m), and
+ * the station and signed lateral offset (m, > 0 left of the path) of (x, y). */
+void ko_corner_path_point(const ko_corner_path *p, double s_m, double xy_m[2],
+                          double *heading_rad);
+void ko_corner_path_project(const ko_corner_path *p, const double xy_m[2], double *s_m,
+                            double *offset_m);
+double ko_corner_path_length(const ko_corner_path *p);
+
 #endif

@@ -1,0 +1,91 @@
+/* Private to the dynamic part of src/vehicle (eom.c, maneuver.c,
+ * simulate.c, metrics.c): the workspace, the state vector and the result of
+ * one evaluation of the equations of motion. */
+#ifndef KO_VEHICLE_DYN_IMPL_H
+#define KO_VEHICLE_DYN_IMPL_H
+
+#include "vehicle/vehicle.h"
+
+/* State vector: position and yaw in the ground frame, body-frame velocities,
+ * rear-axle spin. */
+enum { KO_S_X, KO_S_Y, KO_S_YAW, KO_S_VX, KO_S_VY, KO_S_R, KO_S_OMEGA, KO_NSTATE };
+
+enum { KO_STEER_TABLE_N = 801 };
+
+struct ko_sim {
+  ko_vehicle veh;
+  double C_ch[4][4];
+  ko_load_transfer *lt;
+  double k_tire[4];       /* radial stiffness in use (N/m) */
+  double k_speed_m_per_s; /* speed the stiffness was set for */
+  double pos[4][2];       /* hub positions relative to the CG (m) */
+  double wheelbase_m;
+  double max_track_m;
+  int has_linkage;        /* the four-bar closes over the range */
+  double sw_max_rad;      /* steering-wheel range of the table */
+  double tab_sw[KO_STEER_TABLE_N];   /* steering-wheel angle, increasing */
+  double tab_mean[KO_STEER_TABLE_N]; /* mean front wheel angle, increasing */
+};
+
+/* The command of one evaluation: steer and target speed. */
+typedef struct ko_command {
+  double steer_rad;  /* as ko_steer_input says */
+  ko_steer_input steer_input;
+  double v_ref_m_per_s;
+} ko_command;
+
+/* Everything one evaluation computes, for history and metrics. */
+typedef struct ko_eval {
+  double ax, ay;          /* body-frame CG accelerations (m/s^2) */
+  ko_wheel_loads loads;
+  double Fx[4], Fy[4];    /* tire forces in each wheel's frame (N) */
+  double wheel_rad[2];    /* front wheel angles */
+  double steer_sw_rad;    /* steering-wheel angle (parallel: = wheel angle) */
+  double s_m[4];          /* hub jacking */
+  double torque_N_m;      /* axle torque (paper mode: equivalent force x r) */
+  int iterations;         /* algebraic-loop iterations */
+} ko_eval;
+
+/* Equations of motion (eom.c): dx = f(x, command), with the loads from the
+ * load transfer at the accelerations they produce (fixed point starting from
+ * a_guess[2], which is updated), or at a_guess when opt->lag. */
+ko_status ko_dyn_eval(ko_sim *s, const ko_sim_options *opt, int paper, const double *x,
+                      const ko_command *cmd, double a_guess[2], double *dx, ko_eval *ev,
+                      ko_ctx *ctx);
+/* Front wheel angles and steering-wheel angle for a command (eom.c). */
+ko_status ko_dyn_steer(const ko_sim *s, const ko_sim_options *opt, const ko_command *cmd,
+                       double wheel_rad[2], double *sw_rad, ko_ctx *ctx);
+
+/* Maneuver inputs (maneuver.c). */
+/* Which phase a sample belongs to: index into the phases, or -1. */
+typedef struct ko_track_pos {
+  double station_m, offset_m; /* CG along the path and left of it */
+} ko_track_pos;
+/* Number of phases the run reports and their names/roles (table: the file's
+ * phases; corner: entry, cornering, exit; sine, circle: one). */
+size_t ko_man_phases(const ko_maneuver *m, ko_phase *out);
+/* The command at time t and state x; corner_speed for the closed loop; fills
+ * the CG's track position (zero for open-loop maneuvers). */
+void ko_man_command(const ko_sim *s, const ko_maneuver *m, double corner_speed, double t,
+                    const double *x, ko_command *cmd, ko_track_pos *tp);
+/* Phase index of a sample. */
+int ko_man_phase_of(const ko_maneuver *m, double t, const ko_track_pos *tp);
+
+/* Metrics accumulation (metrics.c). */
+typedef struct ko_met_acc {
+  double sx, sy, sxx, sxy; /* understeer fit sums: a_y, delta */
+  size_t nfit;
+  double iter_sum;
+  size_t n_eval;
+} ko_met_acc;
+void ko_met_begin(ko_metrics *met, ko_met_acc *acc, const ko_maneuver *m);
+/* One sample at time t standing for w seconds. */
+void ko_met_sample(ko_metrics *met, ko_met_acc *acc, const ko_maneuver *m, int phase,
+                   double t, double w, const double *x, const ko_eval *ev,
+                   const ko_track_pos *tp);
+void ko_met_end(ko_metrics *met, ko_met_acc *acc, const ko_maneuver *m);
+/* Appends a history row. */
+ko_status ko_hist_append(ko_history *h, double t, const double *x, const ko_command *cmd,
+                         const ko_eval *ev, const ko_track_pos *tp, ko_ctx *ctx);
+
+#endif

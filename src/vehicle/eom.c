@@ -1,0 +1,181 @@
+/* Planar 3-DOF equations of motion of the kart with the rear axle's spin
+ * (DESIGN.md 3.8, paper eq. 1), the steering command to the front wheels,
+ * and the algebraic loop between accelerations and elastic load transfer.
+ * Equations and sources: docs/dynamics.md sections 1-3. */
+#include <math.h>
+#include <string.h>
+
+#include "vehicle/dyn_impl.h"
+
+void ko_sim_options_default(ko_sim_options *o) {
+  memset(o, 0, sizeof *o);
+  o->dt_s = 1e-3;
+  o->integrator = KO_INTEGRATOR_RK4;
+  o->lag = 0;
+  o->loop_tol_m_per_s2 = 1e-6;
+  o->loop_max_iter = 50;
+  o->paper_mode = -1;
+  o->speed_gain_per_s = 4.0;
+  o->steer_model = KO_STEER_LINKAGE;
+  o->speed_stiffening = 1;
+  o->min_speed_m_per_s = 1.0;
+}
+
+/* Steering-wheel angle whose mean front wheel angle is mean_rad, by linear
+ * interpolation in the table built by ko_sim_create (clamped to its range). */
+static double table_invert(const ko_sim *s, double mean_rad) {
+  const double *m = s->tab_mean;
+  size_t n = KO_STEER_TABLE_N;
+  if (mean_rad <= m[0]) return s->tab_sw[0];
+  if (mean_rad >= m[n - 1]) return s->tab_sw[n - 1];
+  size_t lo = 0, hi = n - 1;
+  while (hi - lo > 1) {
+    size_t mid = (lo + hi) / 2;
+    if (m[mid] <= mean_rad) lo = mid; else hi = mid;
+  }
+  double f = (mean_rad - m[lo]) / (m[hi] - m[lo]);
+  return s->tab_sw[lo] + f * (s->tab_sw[hi] - s->tab_sw[lo]);
+}
+
+ko_status ko_dyn_steer(const ko_sim *s, const ko_sim_options *opt, const ko_command *cmd,
+                       double wheel_rad[2], double *sw_rad, ko_ctx *ctx) {
+  if (opt->steer_model == KO_STEER_PARALLEL || !s->has_linkage) {
+    wheel_rad[0] = wheel_rad[1] = cmd->steer_rad;
+    *sw_rad = cmd->steer_rad;
+    return KO_OK;
+  }
+  double sw = cmd->steer_input == KO_STEER_AT_WHEEL ? table_invert(s, cmd->steer_rad)
+                                                   : cmd->steer_rad;
+  if (sw > s->sw_max_rad) sw = s->sw_max_rad;
+  if (sw < -s->sw_max_rad) sw = -s->sw_max_rad;
+  *sw_rad = sw;
+  return ko_steering_wheel_angles(&s->veh.steering, sw, wheel_rad, ctx);
+}
+
+/* Smooth sign, |x| >> x0: sign(x); keeps RK4 smooth through zero. */
+static double smooth_sign(double x, double x0) { return x / sqrt(x * x + x0 * x0); }
+
+ko_status ko_dyn_eval(ko_sim *s, const ko_sim_options *opt, int paper, const double *x,
+                      const ko_command *cmd, double a_guess[2], double *dx, ko_eval *ev,
+                      ko_ctx *ctx) {
+  const ko_vehicle *v = &s->veh;
+  memset(ev, 0, sizeof *ev);
+  ko_status st = ko_dyn_steer(s, opt, cmd, ev->wheel_rad, &ev->steer_sw_rad, ctx);
+  if (st) return st;
+  double dz[2];
+  ko_steering_hub_heights(&v->steering, ev->wheel_rad, dz);
+  ev->s_m[0] = dz[0];
+  ev->s_m[1] = dz[1];
+
+  const double vx = x[KO_S_VX], vy = x[KO_S_VY], r = x[KO_S_R], om = x[KO_S_OMEGA];
+  const double m = v->mass_kg, rw = v->tire[1].radius_m;
+  const double vmin = opt->min_speed_m_per_s;
+
+  /* Contact-patch kinematics: velocity of hub i, v_G + r e_z x p_i, in the
+   * wheel frame rotated by the wheel's steer angle. */
+  double alpha[4], kappa[4], cs[4], sn[4], vlong[4];
+  for (int i = 0; i < KO_NWHEELS; i++) {
+    double d = i < 2 ? ev->wheel_rad[i] : 0.0;
+    cs[i] = cos(d);
+    sn[i] = sin(d);
+    double vpx = vx - r * s->pos[i][1], vpy = vy + r * s->pos[i][0];
+    double vl = cs[i] * vpx + sn[i] * vpy, vt = -sn[i] * vpx + cs[i] * vpy;
+    double den = fmax(fabs(vl), vmin);
+    vlong[i] = vl;
+    alpha[i] = atan(vt / den);
+    kappa[i] = (i >= 2 && !paper) ? (om * rw - vl) / den : 0.0;
+  }
+
+  /* Proportional speed control (paper): an equivalent force m k (v_ref - v_x),
+   * as an axle torque within the drive, power and brake limits. */
+  double F_ctrl = m * opt->speed_gain_per_s * (cmd->v_ref_m_per_s - vx);
+  double T = 0.0;
+  if (paper) {
+    double Fmax = v->drive_torque_max_N_m / rw, Fmin = -v->brake_torque_max_N_m / rw;
+    if (v->engine_power_W > 0) Fmax = fmin(Fmax, v->engine_power_W / fmax(vx, vmin));
+    if (F_ctrl > Fmax) F_ctrl = Fmax;
+    if (F_ctrl < Fmin) F_ctrl = Fmin;
+    T = F_ctrl * rw;
+  } else {
+    T = F_ctrl * rw;
+    if (T > 0) {
+      T = fmin(T, v->drive_torque_max_N_m);
+      if (v->engine_power_W > 0) T = fmin(T, v->engine_power_W / fmax(om, vmin / rw));
+    } else {
+      double Tb = fmin(-T, v->brake_torque_max_N_m);
+      T = -Tb * smooth_sign(om, 0.1);
+    }
+    F_ctrl = 0.0;
+  }
+  ev->torque_N_m = T;
+  const double F_drag = -0.5 * v->air_density_kg_per_m3 * v->CdA_m2 * vx * fabs(vx);
+
+  double ax = a_guess[0], ay = a_guess[1];
+  double sumFx = 0, sumFy = 0, Mz = 0;
+  const int maxit = opt->lag ? 1 : (opt->loop_max_iter > 0 ? opt->loop_max_iter : 1);
+  int it;
+  for (it = 1;; it++) {
+    st = ko_load_transfer_solve(s->lt, ax, ay, ev->s_m, &ev->loads, ctx);
+    if (st) {
+      ev->ax = ax;
+      ev->ay = ay;
+      ev->iterations = it;
+      return st;
+    }
+    sumFx = F_ctrl + F_drag;
+    sumFy = 0;
+    Mz = 0;
+    for (int i = 0; i < KO_NWHEELS; i++) {
+      double Fz = ev->loads.Fz_N[i], fx = 0, fy = 0;
+      ko_tire_forces(&v->tire[i < 2 ? 0 : 1], Fz, alpha[i], kappa[i], &fx, &fy);
+      if (Fz > 0 && v->rolling_resistance > 0)
+        fx -= v->rolling_resistance * Fz * smooth_sign(vlong[i], 0.1);
+      ev->Fx[i] = fx;
+      ev->Fy[i] = fy;
+      double bx = cs[i] * fx - sn[i] * fy, by = sn[i] * fx + cs[i] * fy;
+      sumFx += bx;
+      sumFy += by;
+      Mz += s->pos[i][0] * by - s->pos[i][1] * bx;
+    }
+    if (paper) { /* the equivalent force, shown half on each rear tire */
+      ev->Fx[2] += 0.5 * F_ctrl;
+      ev->Fx[3] += 0.5 * F_ctrl;
+    }
+    double axn = sumFx / m, ayn = sumFy / m;
+    double err = fabs(axn - ax) + fabs(ayn - ay);
+    if (!isfinite(err)) {
+      ev->iterations = it;
+      return ko_fail(ctx, KO_ERR_NUMERIC, "non-finite forces in the algebraic loop "
+                                          "(a_x %g, a_y %g m/s^2)", axn, ayn);
+    }
+    if (opt->lag || err <= opt->loop_tol_m_per_s2) break;
+    if (it >= maxit) {
+      ev->iterations = it;
+      return ko_fail(ctx, KO_ERR_NOT_CONVERGED,
+                     "the algebraic loop between accelerations and wheel loads did not "
+                     "converge in %d iterations (change %g m/s^2)", it, err);
+    }
+    /* plain substitution, then under-relaxed (contact-set switching) */
+    double w = it < 10 ? 1.0 : 0.5;
+    ax += w * (axn - ax);
+    ay += w * (ayn - ay);
+  }
+  ev->iterations = it;
+  ev->ax = sumFx / m;
+  ev->ay = sumFy / m;
+  if (!opt->lag) {
+    a_guess[0] = ev->ax;
+    a_guess[1] = ev->ay;
+  }
+
+  const double psi = x[KO_S_YAW];
+  dx[KO_S_X] = vx * cos(psi) - vy * sin(psi);
+  dx[KO_S_Y] = vx * sin(psi) + vy * cos(psi);
+  dx[KO_S_YAW] = r;
+  dx[KO_S_VX] = ev->ax + r * vy;
+  dx[KO_S_VY] = ev->ay - r * vx;
+  dx[KO_S_R] = Mz / v->Iz_kg_m2;
+  dx[KO_S_OMEGA] = paper ? dx[KO_S_VX] / rw
+                         : (T - rw * (ev->Fx[2] + ev->Fx[3])) / v->axle_inertia_kg_m2;
+  return KO_OK;
+}

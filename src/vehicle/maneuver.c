@@ -1,0 +1,253 @@
+/* Maneuver inputs: sine steer, prescribed tables, the closed-loop corner
+ * (path geometry, pure-pursuit driver, brake-hold-accelerate speed strategy)
+ * and the steady-state circle (DESIGN.md 3.9; docs/dynamics.md 4-5). */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "vehicle/dyn_impl.h"
+
+void ko_maneuver_default(ko_maneuver *m, ko_maneuver_kind kind) {
+  memset(m, 0, sizeof *m);
+  m->kind = kind;
+  ko_sim_options_default(&m->sim);
+  m->steer_input = KO_STEER_AT_WHEEL;
+  m->duration_s = 5.0;
+  m->speed0_m_per_s = 15.0;
+  m->sine_amplitude_rad = 5.0 * KO_DEG;
+  m->sine_period_s = 1.0;
+  m->path.entry_m = 40.0;
+  m->path.radius_m = 12.0;
+  m->path.angle_rad = 90.0 * KO_DEG;
+  m->path.exit_m = 40.0;
+  m->path.track_width_m = 7.0;
+  m->preview_time_s = 0.25;
+  m->preview_min_m = 2.0;
+  m->max_steer_rad = 25.0 * KO_DEG;
+  m->brake_decel_m_per_s2 = 8.0;
+  m->exit_speed_m_per_s = 30.0;
+  m->speed_lo_m_per_s = 5.0;
+  m->speed_hi_m_per_s = 25.0;
+  m->speed_tol_m_per_s = 0.05;
+  m->gate_in_m = 10.0;
+  m->gate_out_m = 0.0; /* 0: 5 m before the end of the exit straight */
+  m->edge_margin_m = -1.0;
+  m->ramp_m_per_s3 = 0.25;
+  m->speed_end_m_per_s = 20.0;
+  m->fit_ay_lo_m_per_s2 = 1.0;
+  m->fit_ay_hi_m_per_s2 = 4.0;
+  m->circle_max_offset_m = 2.0;
+  if (kind == KO_MANEUVER_CORNER) m->duration_s = 30.0;
+  if (kind == KO_MANEUVER_CIRCLE) {
+    m->path.radius_m = 15.0;
+    m->speed0_m_per_s = 4.0;
+    m->duration_s = 70.0;
+  }
+}
+
+/* ----- Corner path ------------------------------------------------------ */
+double ko_corner_path_length(const ko_corner_path *p) {
+  return p->entry_m + p->radius_m * fabs(p->angle_rad) + p->exit_m;
+}
+
+void ko_corner_path_point(const ko_corner_path *p, double s, double xy[2], double *heading) {
+  double R = p->radius_m, th = fabs(p->angle_rad), sg = p->angle_rad >= 0 ? 1.0 : -1.0;
+  double arc = R * th;
+  if (s <= p->entry_m) {
+    xy[0] = s;
+    xy[1] = 0.0;
+    *heading = 0.0;
+    return;
+  }
+  if (s <= p->entry_m + arc) {
+    double a = (s - p->entry_m) / R;
+    xy[0] = p->entry_m + R * sin(a);
+    xy[1] = sg * R * (1.0 - cos(a));
+    *heading = sg * a;
+    return;
+  }
+  double ex = p->entry_m + R * sin(th), ey = sg * R * (1.0 - cos(th)), h = sg * th;
+  double d = s - p->entry_m - arc;
+  xy[0] = ex + d * cos(h);
+  xy[1] = ey + d * sin(h);
+  *heading = h;
+}
+
+void ko_corner_path_project(const ko_corner_path *p, const double xy[2], double *s_out,
+                            double *off_out) {
+  double R = p->radius_m, th = fabs(p->angle_rad), sg = p->angle_rad >= 0 ? 1.0 : -1.0;
+  double arc = R * th;
+  /* entry straight (extended backwards) */
+  double s1 = fmin(xy[0], p->entry_m);
+  double d1 = hypot(xy[0] - s1, xy[1]);
+  double best_s = s1, best_off = xy[1], best_d = d1;
+  /* arc about (entry, sg R) */
+  double cx = p->entry_m, cy = sg * R;
+  double rx = xy[0] - cx, ry = xy[1] - cy;
+  double rho = hypot(rx, ry);
+  /* angle travelled from the start radius (0, -sg R) */
+  double a = atan2(rx, -sg * ry);
+  if (a >= 0 && a <= th) {
+    double d2 = fabs(rho - R);
+    if (d2 < best_d) {
+      best_d = d2;
+      best_s = p->entry_m + R * a;
+      best_off = R - rho;
+      if (sg < 0) best_off = rho - R;
+    }
+  }
+  /* exit straight (extended forwards) */
+  double ex = p->entry_m + R * sin(th), ey = sg * R * (1.0 - cos(th)), h = sg * th;
+  double ux = cos(h), uy = sin(h);
+  double along = fmax((xy[0] - ex) * ux + (xy[1] - ey) * uy, 0.0);
+  double px = ex + along * ux, py = ey + along * uy;
+  double d3 = hypot(xy[0] - px, xy[1] - py);
+  if (d3 < best_d) {
+    best_d = d3;
+    best_s = p->entry_m + arc + along;
+    best_off = -(xy[0] - px) * uy + (xy[1] - py) * ux;
+  }
+  *s_out = best_s;
+  *off_out = best_off;
+}
+
+/* ----- Phases ----------------------------------------------------------- */
+size_t ko_man_phases(const ko_maneuver *m, ko_phase *out) {
+  memset(out, 0, sizeof(ko_phase) * KO_MANEUVER_PHASES_MAX);
+  switch (m->kind) {
+  case KO_MANEUVER_TABLE:
+    memcpy(out, m->phases, sizeof(ko_phase) * m->n_phases);
+    return m->n_phases;
+  case KO_MANEUVER_CORNER:
+    snprintf(out[0].name, KO_NAME_MAX, "entry");
+    out[0].role = KO_PHASE_BRAKING;
+    snprintf(out[1].name, KO_NAME_MAX, "cornering");
+    out[1].role = KO_PHASE_CORNERING;
+    snprintf(out[2].name, KO_NAME_MAX, "exit");
+    out[2].role = KO_PHASE_ACCELERATION;
+    return 3;
+  case KO_MANEUVER_SINE:
+    snprintf(out[0].name, KO_NAME_MAX, "sine");
+    out[0].role = KO_PHASE_CORNERING;
+    out[0].t1_s = m->duration_s;
+    return 1;
+  case KO_MANEUVER_CIRCLE:
+    snprintf(out[0].name, KO_NAME_MAX, "circle");
+    out[0].role = KO_PHASE_CORNERING;
+    out[0].t1_s = m->duration_s;
+    return 1;
+  }
+  return 0;
+}
+
+int ko_man_phase_of(const ko_maneuver *m, double t, const ko_track_pos *tp) {
+  switch (m->kind) {
+  case KO_MANEUVER_TABLE:
+    for (size_t i = 0; i < m->n_phases; i++)
+      if (t >= m->phases[i].t0_s - 1e-12 && t <= m->phases[i].t1_s + 1e-12) return (int)i;
+    return -1;
+  case KO_MANEUVER_CORNER: {
+    double s1 = m->path.entry_m, s2 = s1 + m->path.radius_m * fabs(m->path.angle_rad);
+    return tp->station_m < s1 ? 0 : tp->station_m <= s2 ? 1 : 2;
+  }
+  default:
+    return 0;
+  }
+}
+
+/* ----- Commands --------------------------------------------------------- */
+static double table_at(const double *tt, const double *yy, size_t n, double t) {
+  if (n == 0) return 0.0;
+  if (t <= tt[0]) return yy[0];
+  if (t >= tt[n - 1]) return yy[n - 1];
+  size_t lo = 0, hi = n - 1;
+  while (hi - lo > 1) {
+    size_t mid = (lo + hi) / 2;
+    if (tt[mid] <= t) lo = mid; else hi = mid;
+  }
+  double f = (t - tt[lo]) / (tt[hi] - tt[lo]);
+  return yy[lo] + f * (yy[hi] - yy[lo]);
+}
+
+/* Pure pursuit (Coulter 1992): steer the rear-axle centre onto the circle
+ * through the look-ahead point; delta = atan(2 L sin(eta) / l_d). */
+static double pursuit(const ko_sim *s, const ko_maneuver *m, const double *x,
+                      const double target[2]) {
+  double psi = x[KO_S_YAW], c = cos(psi), sn = sin(psi);
+  double rx = 0.5 * (s->pos[2][0] + s->pos[3][0]), ry = 0.5 * (s->pos[2][1] + s->pos[3][1]);
+  double Xr = x[KO_S_X] + c * rx - sn * ry, Yr = x[KO_S_Y] + sn * rx + c * ry;
+  double dX = target[0] - Xr, dY = target[1] - Yr;
+  double lx = c * dX + sn * dY, ly = -sn * dX + c * dY;
+  double ld = hypot(lx, ly);
+  if (ld < 1e-6) return 0.0;
+  double eta = atan2(ly, lx);
+  double d = atan(2.0 * s->wheelbase_m * sin(eta) / ld);
+  if (d > m->max_steer_rad) d = m->max_steer_rad;
+  if (d < -m->max_steer_rad) d = -m->max_steer_rad;
+  return d;
+}
+
+static void rear_axle_xy(const ko_sim *s, const double *x, double out[2]) {
+  double psi = x[KO_S_YAW], c = cos(psi), sn = sin(psi);
+  double rx = 0.5 * (s->pos[2][0] + s->pos[3][0]), ry = 0.5 * (s->pos[2][1] + s->pos[3][1]);
+  out[0] = x[KO_S_X] + c * rx - sn * ry;
+  out[1] = x[KO_S_Y] + sn * rx + c * ry;
+}
+
+void ko_man_command(const ko_sim *s, const ko_maneuver *m, double vc, double t,
+                    const double *x, ko_command *cmd, ko_track_pos *tp) {
+  cmd->steer_input = m->steer_input;
+  tp->station_m = tp->offset_m = 0.0;
+  double vx = x[KO_S_VX];
+  switch (m->kind) {
+  case KO_MANEUVER_SINE: {
+    double tau = t - m->sine_start_s, end = m->sine_cycles * m->sine_period_s;
+    int on = tau >= 0 && (m->sine_cycles <= 0 || tau <= end);
+    cmd->steer_rad = on ? m->sine_amplitude_rad * sin(2.0 * KO_PI * tau / m->sine_period_s) : 0;
+    cmd->v_ref_m_per_s = m->speed0_m_per_s;
+    break;
+  }
+  case KO_MANEUVER_TABLE:
+    cmd->steer_rad = table_at(m->table_t_s, m->table_steer_rad, m->n_table, t);
+    cmd->v_ref_m_per_s = table_at(m->table_t_s, m->table_speed_m_per_s, m->n_table, t);
+    break;
+  case KO_MANEUVER_CORNER: {
+    const ko_corner_path *p = &m->path;
+    double cg[2] = {x[KO_S_X], x[KO_S_Y]}, ra[2], sr, off, tgt[2], h;
+    ko_corner_path_project(p, cg, &tp->station_m, &tp->offset_m);
+    rear_axle_xy(s, x, ra);
+    ko_corner_path_project(p, ra, &sr, &off);
+    double ld = fmax(m->preview_min_m, m->preview_time_s * fabs(vx));
+    ko_corner_path_point(p, sr + ld, tgt, &h);
+    cmd->steer_rad = pursuit(s, m, x, tgt);
+    cmd->steer_input = KO_STEER_AT_WHEEL;
+    double s1 = p->entry_m, s2 = s1 + p->radius_m * fabs(p->angle_rad);
+    double st = tp->station_m;
+    if (st < s1) {
+      double vb = sqrt(vc * vc + 2.0 * m->brake_decel_m_per_s2 * (s1 - st));
+      cmd->v_ref_m_per_s = fmin(fmax(m->speed0_m_per_s, vc), vb);
+    } else if (st <= s2) {
+      cmd->v_ref_m_per_s = vc;
+    } else {
+      cmd->v_ref_m_per_s = m->exit_speed_m_per_s;
+    }
+    break;
+  }
+  case KO_MANEUVER_CIRCLE: {
+    /* circle of radius R turning left, centre (0, R), start at the origin */
+    double R = m->path.radius_m, ra[2];
+    double rho = hypot(x[KO_S_X], x[KO_S_Y] - R);
+    double a = atan2(x[KO_S_X], R - x[KO_S_Y]);
+    tp->station_m = R * a;
+    tp->offset_m = R - rho;
+    rear_axle_xy(s, x, ra);
+    double ar = atan2(ra[0], R - ra[1]);
+    double ld = fmax(m->preview_min_m, m->preview_time_s * fabs(vx));
+    double at = ar + ld / R, tgt[2] = {R * sin(at), R - R * cos(at)};
+    cmd->steer_rad = pursuit(s, m, x, tgt);
+    cmd->steer_input = KO_STEER_AT_WHEEL;
+    cmd->v_ref_m_per_s = fmin(m->speed0_m_per_s + m->ramp_m_per_s3 * t, m->speed_end_m_per_s);
+    break;
+  }
+  }
+}

@@ -1,0 +1,309 @@
+/* The simulation workspace and the time loop: fixed-step RK4 (or Euler) of
+ * the equations of motion in eom.c, the maneuver's commands, metrics and
+ * history, and the closed-loop corner's bisection on the corner speed
+ * (DESIGN.md 3.8-3.9; docs/dynamics.md). */
+#include <math.h>
+#include <string.h>
+
+#include "vehicle/dyn_impl.h"
+
+static ko_status check_vehicle(const ko_vehicle *v, ko_ctx *ctx) {
+  if (!(v->mass_kg > 0) || !(v->Iz_kg_m2 > 0))
+    return ko_fail(ctx, KO_ERR_INPUT, "vehicle: mass (%g kg) and yaw inertia (%g kg m^2) "
+                                      "must be positive", v->mass_kg, v->Iz_kg_m2);
+  if (!(v->tire[0].radius_m > 0) || !(v->tire[1].radius_m > 0))
+    return ko_fail(ctx, KO_ERR_INPUT, "vehicle: tire radii must be positive");
+  if (!(v->axle_inertia_kg_m2 > 0) && !v->paper_mode)
+    return ko_fail(ctx, KO_ERR_INPUT, "vehicle: rear axle inertia must be positive "
+                                      "(or use paper mode)");
+  return KO_OK;
+}
+
+static void build_steer_table(ko_sim *s) {
+  const ko_steering *st = &s->veh.steering;
+  s->has_linkage = 0;
+  s->sw_max_rad = st->max_wheel_rad;
+  if (!(st->max_wheel_rad > 0)) return;
+  for (size_t i = 0; i < KO_STEER_TABLE_N; i++) {
+    double sw = -st->max_wheel_rad + 2.0 * st->max_wheel_rad * (double)i /
+                                         (double)(KO_STEER_TABLE_N - 1);
+    double w[2];
+    ko_ctx c;
+    ko_ctx_init(&c);
+    if (ko_steering_wheel_angles(st, sw, w, &c) != KO_OK) return;
+    s->tab_sw[i] = sw;
+    s->tab_mean[i] = 0.5 * (w[0] + w[1]);
+    if (i > 0 && !(s->tab_mean[i] > s->tab_mean[i - 1])) return;
+  }
+  s->has_linkage = 1;
+}
+
+ko_status ko_sim_create(const ko_vehicle *v, const double C[4][4], ko_sim **out, ko_ctx *ctx) {
+  *out = NULL;
+  ko_status st = check_vehicle(v, ctx);
+  if (st) return st;
+  ko_sim *s = ko_calloc(ctx, 1, sizeof *s);
+  if (!s) return KO_ERR_NOMEM;
+  s->veh = *v;
+  memcpy(s->C_ch, C, sizeof s->C_ch);
+  double xf = 0, xr = 0;
+  for (int i = 0; i < 4; i++) {
+    s->pos[i][0] = v->hub_xy_m[i][0] - v->cg_xy_m[0];
+    s->pos[i][1] = v->hub_xy_m[i][1] - v->cg_xy_m[1];
+  }
+  xf = 0.5 * (s->pos[0][0] + s->pos[1][0]);
+  xr = 0.5 * (s->pos[2][0] + s->pos[3][0]);
+  s->wheelbase_m = xf - xr;
+  s->max_track_m = fmax(fabs(s->pos[0][1] - s->pos[1][1]), fabs(s->pos[2][1] - s->pos[3][1]));
+  if (!(s->wheelbase_m > 0)) {
+    ko_free(s);
+    return ko_fail(ctx, KO_ERR_INPUT, "vehicle: the front hubs must be ahead of the rear "
+                                      "hubs (wheelbase %g m)", xf - xr);
+  }
+  for (int i = 0; i < 4; i++) s->k_tire[i] = ko_tire_radial_stiffness(&v->tire[i < 2 ? 0 : 1], 0);
+  s->k_speed_m_per_s = 0;
+  st = ko_load_transfer_create(&s->veh, (const double(*)[4])s->C_ch, s->k_tire, &s->lt, ctx);
+  if (st) {
+    ko_free(s);
+    return st;
+  }
+  build_steer_table(s);
+  *out = s;
+  return KO_OK;
+}
+
+void ko_sim_destroy(ko_sim **sim) {
+  if (!sim || !*sim) return;
+  ko_load_transfer_destroy(&(*sim)->lt);
+  ko_free(*sim);
+  *sim = NULL;
+}
+
+ko_status ko_sim_set_chassis(ko_sim *s, const double C[4][4], ko_ctx *ctx) {
+  ko_load_transfer *lt = NULL;
+  ko_status st = ko_load_transfer_create(&s->veh, C, s->k_tire, &lt, ctx);
+  if (st) return st;
+  ko_load_transfer_destroy(&s->lt);
+  s->lt = lt;
+  memcpy(s->C_ch, C, sizeof s->C_ch);
+  return KO_OK;
+}
+
+/* Tire radial stiffness at speed v (speed stiffening), rebuilt when it
+ * changed by more than 0.1 m/s since the last update. */
+static ko_status update_tires(ko_sim *s, const ko_sim_options *o, double v, int force,
+                              ko_ctx *ctx) {
+  if (!o->speed_stiffening) v = 0.0;
+  v = fabs(v);
+  if (!force && fabs(v - s->k_speed_m_per_s) <= 0.1) return KO_OK;
+  double k[4];
+  int same = 1;
+  for (int i = 0; i < 4; i++) {
+    k[i] = ko_tire_radial_stiffness(&s->veh.tire[i < 2 ? 0 : 1], v);
+    if (k[i] != s->k_tire[i]) same = 0;
+  }
+  s->k_speed_m_per_s = v;
+  if (same) return KO_OK;
+  memcpy(s->k_tire, k, sizeof k);
+  return ko_load_transfer_set_tires(s->lt, k, ctx);
+}
+
+static int finite_state(const double *x) {
+  for (int i = 0; i < KO_NSTATE; i++)
+    if (!isfinite(x[i])) return 0;
+  return 1;
+}
+
+static ko_status check_maneuver(const ko_maneuver *m, ko_ctx *ctx) {
+  if (!(m->sim.dt_s > 0) || !(m->duration_s > 0))
+    return ko_fail(ctx, KO_ERR_INPUT, "maneuver '%s': step (%g s) and duration (%g s) must "
+                                      "be positive", m->name, m->sim.dt_s, m->duration_s);
+  if (m->duration_s / m->sim.dt_s > 1e8)
+    return ko_fail(ctx, KO_ERR_INPUT, "maneuver '%s': more than 1e8 steps", m->name);
+  if ((m->kind == KO_MANEUVER_CORNER || m->kind == KO_MANEUVER_CIRCLE) &&
+      !(m->path.radius_m > 0))
+    return ko_fail(ctx, KO_ERR_INPUT, "maneuver '%s': radius must be positive", m->name);
+  if (m->kind == KO_MANEUVER_SINE && !(m->sine_period_s > 0))
+    return ko_fail(ctx, KO_ERR_INPUT, "maneuver '%s': sine period must be positive", m->name);
+  return KO_OK;
+}
+
+/* One run.  vc: corner speed (closed loop).  stop_off_track: end the run as
+ * soon as the CG leaves the track (bisection probes). */
+static ko_status run_once(ko_sim *s, const ko_maneuver *m, double vc, int stop_off_track,
+                          ko_metrics *met, ko_history *hist, ko_ctx *ctx) {
+  ko_sim_options opt = m->sim;
+  const int paper = opt.paper_mode < 0 ? s->veh.paper_mode : opt.paper_mode;
+  const double dt = opt.dt_s, rw = s->veh.tire[1].radius_m;
+  ko_met_acc acc;
+  ko_met_begin(met, &acc, m);
+  ko_status st = check_maneuver(m, ctx);
+  if (st) {
+    met->status = st;
+    return st;
+  }
+  double x[KO_NSTATE] = {0}, xs[KO_NSTATE], k1[KO_NSTATE], k2[KO_NSTATE], k3[KO_NSTATE],
+         k4[KO_NSTATE];
+  x[KO_S_VX] = m->speed0_m_per_s;
+  x[KO_S_OMEGA] = m->speed0_m_per_s / rw;
+  double a_guess[2] = {0, 0}, a_lag[2] = {0, 0};
+  const size_t N = (size_t)ceil(m->duration_s / dt - 1e-9);
+  const int closed = m->kind == KO_MANEUVER_CORNER;
+  double margin = m->edge_margin_m >= 0 ? m->edge_margin_m : 0.5 * s->max_track_m;
+  double half = 0.5 * m->path.track_width_m - margin;
+  double s_in = m->gate_in_m;
+  double s_out = m->gate_out_m > 0 ? m->gate_out_m : ko_corner_path_length(&m->path) - 5.0;
+  double t_in = NAN, t_out = NAN, prev_station = -INFINITY;
+  ko_command cmd;
+  ko_track_pos tp, tps;
+  ko_eval ev, evs;
+  st = update_tires(s, &opt, x[KO_S_VX], 1, ctx);
+  size_t n = 0;
+  for (; !st; n++) {
+    const double t = (double)n * dt;
+    st = update_tires(s, &opt, x[KO_S_VX], 0, ctx);
+    if (st) break;
+    ko_man_command(s, m, vc, t, x, &cmd, &tp);
+    double lag_copy[2] = {a_lag[0], a_lag[1]};
+    st = ko_dyn_eval(s, &opt, paper, x, &cmd, opt.lag ? lag_copy : a_guess, k1, &ev, ctx);
+    if (st && st != KO_ERR_ROLLOVER) break;
+    int phase = ko_man_phase_of(m, t, &tp);
+    ko_met_sample(met, &acc, m, phase, t, (st || n >= N) ? 0.0 : dt, x, &ev, &tp);
+    if (hist) {
+      ko_status hs = ko_hist_append(hist, t, x, &cmd, &ev, &tp, ctx);
+      if (hs) {
+        st = hs;
+        break;
+      }
+    }
+    if (st) break; /* rollover */
+    a_lag[0] = ev.ax;
+    a_lag[1] = ev.ay;
+    if (closed) {
+      if (fabs(tp.offset_m) > half) {
+        met->inside_track = 0;
+        if (stop_off_track) break;
+      }
+      if (prev_station < s_in && tp.station_m >= s_in && isfinite(prev_station))
+        t_in = t - dt * (tp.station_m - s_in) / (tp.station_m - prev_station);
+      if (prev_station < s_out && tp.station_m >= s_out && isfinite(prev_station)) {
+        t_out = t - dt * (tp.station_m - s_out) / (tp.station_m - prev_station);
+        break;
+      }
+      prev_station = tp.station_m;
+    }
+    if (m->kind == KO_MANEUVER_CIRCLE && fabs(tp.offset_m) > m->circle_max_offset_m) break;
+    if (n >= N) break;
+    if (opt.integrator == KO_INTEGRATOR_EULER) {
+      for (int i = 0; i < KO_NSTATE; i++) x[i] += dt * k1[i];
+    } else {
+      for (int i = 0; i < KO_NSTATE; i++) xs[i] = x[i] + 0.5 * dt * k1[i];
+      ko_man_command(s, m, vc, t + 0.5 * dt, xs, &cmd, &tps);
+      memcpy(lag_copy, a_lag, sizeof lag_copy);
+      st = ko_dyn_eval(s, &opt, paper, xs, &cmd, opt.lag ? lag_copy : a_guess, k2, &evs, ctx);
+      if (st) break;
+      for (int i = 0; i < KO_NSTATE; i++) xs[i] = x[i] + 0.5 * dt * k2[i];
+      ko_man_command(s, m, vc, t + 0.5 * dt, xs, &cmd, &tps);
+      memcpy(lag_copy, a_lag, sizeof lag_copy);
+      st = ko_dyn_eval(s, &opt, paper, xs, &cmd, opt.lag ? lag_copy : a_guess, k3, &evs, ctx);
+      if (st) break;
+      for (int i = 0; i < KO_NSTATE; i++) xs[i] = x[i] + dt * k3[i];
+      ko_man_command(s, m, vc, t + dt, xs, &cmd, &tps);
+      memcpy(lag_copy, a_lag, sizeof lag_copy);
+      st = ko_dyn_eval(s, &opt, paper, xs, &cmd, opt.lag ? lag_copy : a_guess, k4, &evs, ctx);
+      if (st) break;
+      for (int i = 0; i < KO_NSTATE; i++)
+        x[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+    }
+    if (!finite_state(x)) {
+      st = ko_fail(ctx, KO_ERR_NUMERIC, "maneuver '%s': non-finite state at t = %g s",
+                   m->name, t + dt);
+      break;
+    }
+  }
+  if (st == KO_ERR_ROLLOVER)
+    ko_fail(ctx, st, "maneuver '%s': the kart rolls over at t = %.3f s (two wheels or fewer "
+                     "on the ground)", m->name, met->t_end_s);
+  met->n_steps = n;
+  met->status = st;
+  if (closed) {
+    met->corner_time_s = (isfinite(t_in) && isfinite(t_out)) ? t_out - t_in : NAN;
+    if (!isfinite(t_out)) met->inside_track = 0;
+  }
+  ko_met_end(met, &acc, m);
+  return st;
+}
+
+ko_status ko_sim_run_corner_at(ko_sim *s, const ko_maneuver *m, double vc, ko_metrics *met,
+                               ko_history *hist, ko_ctx *ctx) {
+  ko_status st = run_once(s, m, vc, 0, met, hist, ctx);
+  met->corner_speed_m_per_s = vc;
+  met->n_runs = 1;
+  return st;
+}
+
+/* Feasible: ran to the exit gate without leaving the track or rolling over.
+ * Other failures are returned. */
+static ko_status probe(ko_sim *s, const ko_maneuver *m, double vc, int *feasible,
+                       ko_metrics *met, ko_ctx *ctx) {
+  ko_ctx local;
+  ko_ctx_init(&local);
+  ko_status st = run_once(s, m, vc, 1, met, NULL, &local);
+  *feasible = st == KO_OK && met->inside_track && isfinite(met->corner_time_s);
+  if (st && st != KO_ERR_ROLLOVER) {
+    ko_fail(ctx, st, "corner speed %.3f m/s: %s", vc, local.message);
+    return st;
+  }
+  return KO_OK;
+}
+
+ko_status ko_sim_run(ko_sim *s, const ko_maneuver *m, ko_metrics *met, ko_history *hist,
+                     ko_ctx *ctx) {
+  if (m->kind != KO_MANEUVER_CORNER) {
+    ko_status st = run_once(s, m, 0.0, 0, met, hist, ctx);
+    met->n_runs = 1;
+    return st;
+  }
+  double lo = m->speed_lo_m_per_s, hi = m->speed_hi_m_per_s;
+  if (!(lo > 0) || !(hi > lo) || !(m->speed_tol_m_per_s > 0)) {
+    met->status = ko_fail(ctx, KO_ERR_INPUT, "maneuver '%s': the corner-speed bracket must "
+                                             "be 0 < low < high and the tolerance positive",
+                          m->name);
+    return met->status;
+  }
+  size_t runs = 0;
+  int ok = 0, at_bracket = 0;
+  ko_status st = probe(s, m, lo, &ok, met, ctx);
+  runs++;
+  if (st) return met->status = st;
+  if (!ok) {
+    size_t r = runs;
+    run_once(s, m, lo, 0, met, hist, ctx);
+    met->n_runs = r + 1;
+    met->corner_speed_m_per_s = lo;
+    ko_fail(ctx, KO_ERR_INFEASIBLE, "maneuver '%s': the kart does not stay inside the track "
+                                    "even at the lowest corner speed %.2f m/s", m->name, lo);
+    met->status = KO_ERR_INFEASIBLE;
+    return KO_ERR_INFEASIBLE;
+  }
+  st = probe(s, m, hi, &ok, met, ctx);
+  runs++;
+  if (st) return met->status = st;
+  if (ok) {
+    lo = hi;
+    at_bracket = 1;
+  } else {
+    while (hi - lo > m->speed_tol_m_per_s) {
+      double mid = 0.5 * (lo + hi);
+      st = probe(s, m, mid, &ok, met, ctx);
+      runs++;
+      if (st) return met->status = st;
+      if (ok) lo = mid; else hi = mid;
+    }
+  }
+  st = run_once(s, m, lo, 0, met, hist, ctx);
+  met->n_runs = runs + 1;
+  met->corner_speed_m_per_s = lo;
+  met->corner_speed_at_bracket = at_bracket;
+  return st;
+}
