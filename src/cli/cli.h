@@ -32,4 +32,13 @@ int ko_cli_is_tty(void);
 /* Makes directory path and its parents (like mkdir -p); 0 on success. */
 int ko_cli_mkdirs(const char *path);
 
+/* Loads a frame file for a command: YAML (following `extend`), or a Nastran
+ * bulk-data file (.bdf/.dat) once its reader exists.  The caller owns *out
+ * (ko_frame_destroy).  Bad input is KO_ERR_INPUT with file/line/column/key. */
+ko_status ko_cli_load_frame(const char *path, ko_frame **out, ko_ctx *ctx);
+/* As ko_cli_load_frame, with reader options (mesh refinement). */
+struct ko_io_frame_options;
+ko_status ko_cli_load_frame_opts(const char *path, const struct ko_io_frame_options *opt,
+                                 ko_frame **out, ko_ctx *ctx);
+
 #endif

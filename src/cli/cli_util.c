@@ -9,6 +9,8 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "io/io.h"
+
 
 int ko_cli_fail(const char *cmd, const ko_ctx *ctx) {
   char buf[2048];
@@ -73,4 +75,31 @@ int ko_cli_mkdirs(const char *path) {
   }
   if (mkdir(buf, 0777) != 0 && errno != EEXIST) return -1;
   return 0;
+}
+
+static int has_suffix(const char *s, const char *suffix) {
+  size_t n = strlen(s), k = strlen(suffix);
+  if (n < k) return 0;
+  for (size_t i = 0; i < k; i++) {
+    char c = s[n - k + i];
+    if (c >= 'A' && c <= 'Z') c = (char)(c - 'A' + 'a');
+    if (c != suffix[i]) return 0;
+  }
+  return 1;
+}
+
+ko_status ko_cli_load_frame_opts(const char *path, const struct ko_io_frame_options *opt,
+                                 ko_frame **out, ko_ctx *ctx) {
+  *out = NULL;
+  if (has_suffix(path, ".bdf") || has_suffix(path, ".dat")) {
+    /* Nastran bulk data: dispatch to ko_io_read_bdf(path, out, ctx) here once
+     * src/io has it (another engineer's reader). */
+    return ko_fail_at(ctx, KO_ERR_INPUT, path, 0, 0, NULL,
+                      "Nastran bulk-data frames are not supported yet");
+  }
+  return ko_io_read_frame_opts(path, opt, out, ctx);
+}
+
+ko_status ko_cli_load_frame(const char *path, ko_frame **out, ko_ctx *ctx) {
+  return ko_cli_load_frame_opts(path, NULL, out, ctx);
 }

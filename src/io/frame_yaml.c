@@ -1,0 +1,1351 @@
+/* Frame files (YAML): reads a chain of files (`extend` + `overrides`), builds
+ * the tube geometry (straight tubes, polylines with bend radii, arcs), splits
+ * tubes at key points that lie on them, meshes everything to the target
+ * element length with merged coincident nodes, and fills a ko_frame with
+ * groups, members, elements, rigid links, lumped masses, named points, hubs,
+ * the mass body and load cases.  The format is documented key by key in
+ * docs/frame-format.md.  mm, deg, GPa and MPa in the file; SI in the frame.
+ * No physics here: masses per group come from ko_frame_group_masses. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "io/io.h"
+#include "io/yaml_impl.h"
+
+/* Nodes closer than this are one node; key points closer than this to a
+ * tube's centre line split the tube (DESIGN.md 3.1, docs/frame-format.md). */
+#define KO_MERGE_TOL_M 1e-6
+#define KO_DEFAULT_ELEMENT_M 0.025
+#define KO_DEFAULT_MAX_BEND_DEG 15.0
+
+/* ---- reader tables ---------------------------------------------------- */
+
+typedef struct rd_point {
+  char name[KO_NAME_MAX];
+  double xyz[3];
+  ko_ynode at;
+  int node; /* -1 until meshed or referenced */
+} rd_point;
+
+typedef struct rd_group {
+  ko_group g;
+  ko_ynode at;
+} rd_group;
+
+typedef struct rd_material {
+  ko_material m;
+  ko_ynode at;
+} rd_material;
+
+/* A piece of tube centre line: straight p0 -> p1, or an arc
+ * c + R (cos(phi) u + sin(phi) v), phi in [0, theta]. */
+typedef struct rd_piece {
+  int arc;
+  double p0[3], p1[3];
+  double c[3], u[3], v[3], R, theta;
+} rd_piece;
+
+typedef struct rd_tube {
+  char name[KO_NAME_MAX];
+  int group;
+  ko_ynode at;
+  size_t first_piece, n_pieces;
+  double ref[3];
+  int has_ref;
+  double h_m; /* target element length, 0: the file's */
+} rd_tube;
+
+typedef struct rd_case {
+  char name[KO_NAME_MAX];
+  ko_ynode at;
+} rd_case;
+
+typedef struct reader {
+  ko_ctx *ctx;
+  const ko_io_frame_options *opt;
+  rd_point *pts;
+  size_t n_pts, cap_pts;
+  rd_group *groups;
+  size_t n_groups, cap_groups;
+  rd_material *mats;
+  size_t n_mats, cap_mats;
+  ko_ynode *tube_nodes, *link_nodes, *mass_nodes;
+  size_t n_tube_nodes, cap_tube_nodes, n_link_nodes, cap_link_nodes, n_mass_nodes,
+      cap_mass_nodes;
+  rd_case *cases;
+  size_t n_cases, cap_cases;
+  ko_ynode body;
+  int has_body;
+  ko_ynode points_at; /* the `points` key of the last file defining points */
+  int has_points_at;
+  ko_ynode root_last; /* root of the file asked for */
+  double h_m, max_bend_rad;
+  ko_ynode mesh_at;
+  char name[KO_NAME_MAX];
+  /* geometry */
+  rd_tube *tubes;
+  size_t n_tubes, cap_tubes;
+  rd_piece *pieces;
+  size_t n_pieces, cap_pieces;
+  /* node hash: buckets of chained node indices */
+  int *bucket, *next;
+  size_t n_bucket, cap_next;
+  int *origin; /* per node: tube index, or -1 - point index */
+  size_t cap_origin;
+  ko_frame *f;
+} reader;
+
+/* Appends a zeroed slot of size bytes to *arr; returns it or NULL. */
+static void *rd_push(reader *r, void **arr, size_t *n, size_t *cap, size_t size) {
+  if (*n == *cap) {
+    size_t ncap = *cap ? 2 * *cap : 16;
+    if (ko_grow(r->ctx, arr, *cap, ncap, size)) return NULL;
+    *cap = ncap;
+  }
+  void *slot = (char *)*arr + *n * size;
+  memset(slot, 0, size);
+  (*n)++;
+  return slot;
+}
+
+static ko_status copy_name(reader *r, const ko_ynode *at, const char *src, char *dst) {
+  if (strlen(src) >= KO_NAME_MAX)
+    return ko_yaml_fail(r->ctx, at, "the name '%s' is longer than %d characters", src,
+                        KO_NAME_MAX - 1);
+  if (!src[0]) return ko_yaml_fail(r->ctx, at, "a name must not be empty");
+  snprintf(dst, KO_NAME_MAX, "%s", src);
+  return KO_OK;
+}
+
+static int find_point(const reader *r, const char *name) {
+  for (size_t i = 0; i < r->n_pts; i++)
+    if (!strcmp(r->pts[i].name, name)) return (int)i;
+  return -1;
+}
+static int find_group(const reader *r, const char *name) {
+  for (size_t i = 0; i < r->n_groups; i++)
+    if (!strcmp(r->groups[i].g.name, name)) return (int)i;
+  return -1;
+}
+static int find_material(const reader *r, const char *name) {
+  for (size_t i = 0; i < r->n_mats; i++)
+    if (!strcmp(r->mats[i].m.name, name)) return (int)i;
+  return -1;
+}
+
+/* A string naming a defined key point; its index in *index. */
+static ko_status point_ref(reader *r, const ko_ynode *n, int *index) {
+  const char *s;
+  ko_status st = ko_yaml_string(n, &s, r->ctx);
+  if (st) return st;
+  int i = find_point(r, s);
+  if (i < 0)
+    return ko_yaml_fail(r->ctx, n, "point '%s' is used but not defined under 'points'", s);
+  *index = i;
+  return KO_OK;
+}
+
+/* DOF list: a list of integers 1..6, an integer/string of digits ("123456",
+ * Nastran style) or "all".  Returns the KO_DOF_* mask. */
+static ko_status parse_dofs(reader *r, const ko_ynode *n, unsigned *mask) {
+  *mask = 0;
+  if (ko_yaml_is_seq(n)) {
+    size_t k = ko_yaml_count(n);
+    if (!k) return ko_yaml_fail(r->ctx, n, "the DOF list is empty");
+    for (size_t i = 0; i < k; i++) {
+      ko_ynode item;
+      long d;
+      ko_status st = ko_yaml_seq_at(n, i, &item, r->ctx);
+      if (!st) st = ko_yaml_integer(&item, 1, 6, &d, r->ctx);
+      if (st) return st;
+      *mask |= 1u << (d - 1);
+    }
+    return KO_OK;
+  }
+  const char *s;
+  ko_status st = ko_yaml_string(n, &s, r->ctx);
+  if (st) return st;
+  if (!strcmp(s, "all")) { *mask = KO_DOF_ALL; return KO_OK; }
+  for (const char *p = s; *p; p++) {
+    if (*p < '1' || *p > '6')
+      return ko_yaml_fail(r->ctx, n,
+                          "DOFs are digits 1..6 (1-3 translations, 4-6 rotations) or 'all', "
+                          "found '%s'", s);
+    *mask |= 1u << (*p - '1');
+  }
+  if (!*mask) return ko_yaml_fail(r->ctx, n, "the DOF list is empty");
+  return KO_OK;
+}
+
+/* ---- materials and groups ---------------------------------------------- */
+
+static const char *const material_keys[] = {"E_GPa", "nu", "G_GPa", "density_kg_m3",
+                                            "yield_MPa", NULL};
+
+/* Reads a material map into m (defaults already in m).  partial: an
+ * override, where nu alone recomputes G from the current E. */
+static ko_status parse_material(reader *r, const ko_ynode *n, ko_material *m) {
+  ko_status st = ko_yaml_expect_map(n, material_keys, r->ctx);
+  if (st) return st;
+  double nu = m->E_Pa / (2.0 * m->G_Pa) - 1.0;
+  ko_ynode vnu, vg;
+  int has_nu = ko_yaml_get(n, "nu", &vnu), has_g = ko_yaml_get(n, "G_GPa", &vg);
+  if (has_nu && has_g) return ko_yaml_fail(r->ctx, &vg, "give either nu or G_GPa, not both");
+  if ((st = ko_yaml_opt_number(n, "E_GPa", KO_GPA, KO_Y_POSITIVE, &m->E_Pa, r->ctx)))
+    return st;
+  if (has_nu) {
+    if ((st = ko_yaml_number(&vnu, 1.0, KO_Y_ANY, &nu, r->ctx))) return st;
+    if (!(nu > -1.0 && nu < 0.5))
+      return ko_yaml_fail(r->ctx, &vnu, "Poisson's ratio must lie in (-1, 0.5), found %g", nu);
+  }
+  if (has_g) {
+    if ((st = ko_yaml_number(&vg, KO_GPA, KO_Y_POSITIVE, &m->G_Pa, r->ctx))) return st;
+  } else {
+    m->G_Pa = m->E_Pa / (2.0 * (1.0 + nu)); /* isotropic: G = E / (2 (1 + nu)) */
+  }
+  if ((st = ko_yaml_opt_number(n, "density_kg_m3", 1.0, KO_Y_POSITIVE, &m->rho_kg_per_m3,
+                               r->ctx)))
+    return st;
+  return ko_yaml_opt_number(n, "yield_MPa", KO_MPA, KO_Y_POSITIVE, &m->yield_Pa, r->ctx);
+}
+
+static ko_status parse_materials(reader *r, const ko_ynode *map) {
+  ko_status st = ko_yaml_is_map(map) ? KO_OK
+                                     : ko_yaml_fail(r->ctx, map, "expected a mapping of materials");
+  for (size_t i = 0; !st && i < ko_yaml_count(map); i++) {
+    const char *key;
+    ko_ynode v;
+    if ((st = ko_yaml_map_at(map, i, &key, &v, r->ctx))) break;
+    int k = find_material(r, key);
+    rd_material *m;
+    if (k < 0) {
+      m = rd_push(r, (void **)&r->mats, &r->n_mats, &r->cap_mats, sizeof *m);
+      if (!m) return r->ctx->status;
+      if ((st = copy_name(r, &v, key, m->m.name))) break;
+    } else {
+      m = &r->mats[k];
+    }
+    /* A definition starts from steel (DESIGN.md 3.1). */
+    m->m.E_Pa = 206 * KO_GPA;
+    m->m.G_Pa = m->m.E_Pa / 2.6;
+    m->m.rho_kg_per_m3 = 7850;
+    m->m.yield_Pa = 700 * KO_MPA;
+    m->at = v;
+    st = parse_material(r, &v, &m->m);
+  }
+  return st;
+}
+
+static const char *const group_keys[] = {"section", "od_mm", "t_mm", "b_mm", "h_mm",
+                                         "material", "optional", "present", NULL};
+static const char *const override_group_keys[] = {"od_mm", "t_mm", "b_mm", "h_mm",
+                                                  "material", "present", NULL};
+static const char *const section_names[] = {"tube", "bar", "rect", NULL};
+
+/* Checks the dimensions of a section: reported at node at. */
+static ko_status check_section(reader *r, const ko_ynode *at, const ko_section *s) {
+  switch (s->kind) {
+  case KO_SECTION_TUBE:
+    if (!(s->od_m > 0) || !(s->t_m > 0))
+      return ko_yaml_fail(r->ctx, at, "a tube needs od_mm and t_mm, both positive");
+    if (!(s->t_m < 0.5 * s->od_m))
+      return ko_yaml_fail(r->ctx, at,
+                          "t_mm (%g) must be less than od_mm/2 (%g): the tube would be solid",
+                          s->t_m / KO_MM, 0.5 * s->od_m / KO_MM);
+    return KO_OK;
+  case KO_SECTION_BAR:
+    if (!(s->od_m > 0)) return ko_yaml_fail(r->ctx, at, "a solid bar needs a positive od_mm");
+    return KO_OK;
+  case KO_SECTION_RECT:
+    if (!(s->b_m > 0) || !(s->h_m > 0))
+      return ko_yaml_fail(r->ctx, at, "a rectangle needs b_mm and h_mm, both positive");
+    return KO_OK;
+  }
+  return ko_yaml_fail(r->ctx, at, "unknown section");
+}
+
+/* Reads the section dimensions and material of a group map (definition or
+ * override) into g. */
+static ko_status parse_group_fields(reader *r, const ko_ynode *n, ko_group *g) {
+  ko_ynode v;
+  ko_status st;
+  if ((st = ko_yaml_opt_number(n, "od_mm", KO_MM, KO_Y_POSITIVE, &g->section.od_m, r->ctx)) ||
+      (st = ko_yaml_opt_number(n, "t_mm", KO_MM, KO_Y_POSITIVE, &g->section.t_m, r->ctx)) ||
+      (st = ko_yaml_opt_number(n, "b_mm", KO_MM, KO_Y_POSITIVE, &g->section.b_m, r->ctx)) ||
+      (st = ko_yaml_opt_number(n, "h_mm", KO_MM, KO_Y_POSITIVE, &g->section.h_m, r->ctx)))
+    return st;
+  if (ko_yaml_get(n, "material", &v)) {
+    const char *s;
+    if ((st = ko_yaml_string(&v, &s, r->ctx))) return st;
+    int k = find_material(r, s);
+    if (k < 0)
+      return ko_yaml_fail(r->ctx, &v, "material '%s' is not defined under 'materials'", s);
+    g->material = k;
+  }
+  if (ko_yaml_get(n, "present", &v)) {
+    int present;
+    if ((st = ko_yaml_bool(&v, &present, r->ctx))) return st;
+    if (!present && !g->optional)
+      return ko_yaml_fail(r->ctx, &v,
+                          "group '%s' is not optional: only a group with 'optional: true' "
+                          "can be switched off", g->name);
+    g->present = present;
+  }
+  return KO_OK;
+}
+
+static ko_status parse_groups(reader *r, const ko_ynode *map) {
+  if (!ko_yaml_is_map(map)) return ko_yaml_fail(r->ctx, map, "expected a mapping of groups");
+  for (size_t i = 0; i < ko_yaml_count(map); i++) {
+    const char *key;
+    ko_ynode v, vs;
+    ko_status st;
+    if ((st = ko_yaml_map_at(map, i, &key, &v, r->ctx))) return st;
+    if ((st = ko_yaml_expect_map(&v, group_keys, r->ctx))) return st;
+    int k = find_group(r, key);
+    rd_group *g;
+    if (k < 0) {
+      g = rd_push(r, (void **)&r->groups, &r->n_groups, &r->cap_groups, sizeof *g);
+      if (!g) return r->ctx->status;
+    } else {
+      g = &r->groups[k];
+    }
+    memset(&g->g, 0, sizeof g->g);
+    if ((st = copy_name(r, &v, key, g->g.name))) return st;
+    g->at = v;
+    g->g.material = find_material(r, "steel");
+    g->g.present = 1;
+    if ((st = ko_yaml_opt_bool(&v, "optional", &g->g.optional, r->ctx))) return st;
+    int kind;
+    if (ko_yaml_get(&v, "section", &vs)) {
+      if ((st = ko_yaml_choice(&vs, section_names, &kind, r->ctx))) return st;
+    } else {
+      ko_ynode tmp;
+      kind = ko_yaml_get(&v, "b_mm", &tmp) || ko_yaml_get(&v, "h_mm", &tmp) ? KO_SECTION_RECT
+             : ko_yaml_get(&v, "t_mm", &tmp)                               ? KO_SECTION_TUBE
+                                                                           : KO_SECTION_BAR;
+    }
+    g->g.section.kind = (ko_section_kind)kind;
+    if ((st = parse_group_fields(r, &v, &g->g))) return st;
+    if ((st = check_section(r, &v, &g->g.section))) return st;
+  }
+  return KO_OK;
+}
+
+/* ---- points, mesh, body, lists ----------------------------------------- */
+
+static ko_status parse_points(reader *r, const ko_ynode *map, int override) {
+  if (!ko_yaml_is_map(map)) return ko_yaml_fail(r->ctx, map, "expected a mapping of points");
+  for (size_t i = 0; i < ko_yaml_count(map); i++) {
+    const char *key;
+    ko_ynode v;
+    double xyz[3];
+    ko_status st;
+    if ((st = ko_yaml_map_at(map, i, &key, &v, r->ctx))) return st;
+    if ((st = ko_yaml_numbers(&v, 3, KO_MM, xyz, r->ctx))) return st;
+    int k = find_point(r, key);
+    if (override && k < 0)
+      return ko_yaml_fail(r->ctx, &v, "override of point '%s', which is not defined", key);
+    rd_point *p;
+    if (k < 0) {
+      p = rd_push(r, (void **)&r->pts, &r->n_pts, &r->cap_pts, sizeof *p);
+      if (!p) return r->ctx->status;
+      if ((st = copy_name(r, &v, key, p->name))) return st;
+    } else {
+      p = &r->pts[k];
+    }
+    memcpy(p->xyz, xyz, sizeof xyz);
+    p->at = v;
+    p->node = -1;
+  }
+  return KO_OK;
+}
+
+static const char *const mesh_keys[] = {"element_length_mm", "max_bend_angle_deg", NULL};
+
+static ko_status parse_mesh(reader *r, const ko_ynode *n) {
+  ko_status st = ko_yaml_expect_map(n, mesh_keys, r->ctx);
+  if (!st) st = ko_yaml_opt_number(n, "element_length_mm", KO_MM, KO_Y_POSITIVE, &r->h_m, r->ctx);
+  if (!st)
+    st = ko_yaml_opt_number(n, "max_bend_angle_deg", KO_DEG, KO_Y_POSITIVE, &r->max_bend_rad,
+                            r->ctx);
+  if (!st && r->max_bend_rad > KO_PI / 2)
+    st = ko_yaml_fail(r->ctx, n, "max_bend_angle_deg must be at most 90");
+  r->mesh_at = *n;
+  return st;
+}
+
+/* Appends the items of sequence n to a list of item nodes. */
+static ko_status collect_seq(reader *r, const ko_ynode *n, ko_ynode **arr, size_t *cnt,
+                             size_t *cap) {
+  ko_status st = ko_yaml_expect_seq(n, r->ctx);
+  for (size_t i = 0; !st && i < ko_yaml_count(n); i++) {
+    ko_ynode *slot = rd_push(r, (void **)arr, cnt, cap, sizeof *slot);
+    if (!slot) return r->ctx->status;
+    st = ko_yaml_seq_at(n, i, slot, r->ctx);
+  }
+  return st;
+}
+
+static ko_status collect_cases(reader *r, const ko_ynode *map) {
+  if (!ko_yaml_is_map(map)) return ko_yaml_fail(r->ctx, map, "expected a mapping of load cases");
+  for (size_t i = 0; i < ko_yaml_count(map); i++) {
+    const char *key;
+    ko_ynode v;
+    ko_status st;
+    if ((st = ko_yaml_map_at(map, i, &key, &v, r->ctx))) return st;
+    rd_case *c = NULL;
+    for (size_t k = 0; k < r->n_cases; k++)
+      if (!strcmp(r->cases[k].name, key)) c = &r->cases[k];
+    if (!c) {
+      c = rd_push(r, (void **)&r->cases, &r->n_cases, &r->cap_cases, sizeof *c);
+      if (!c) return r->ctx->status;
+      if ((st = copy_name(r, &v, key, c->name))) return st;
+    }
+    c->at = v;
+  }
+  return KO_OK;
+}
+
+/* ---- overrides ----------------------------------------------------------- */
+
+static const char *const override_keys[] = {"groups", "materials", "points", "mesh",
+                                            "masses", NULL};
+
+/* Mass overrides are applied when the masses are built: remembered here. */
+typedef struct rd_mass_override {
+  char name[KO_NAME_MAX];
+  ko_ynode at;
+} rd_mass_override;
+
+static ko_status apply_overrides(reader *r, const ko_ynode *n, rd_mass_override **mo,
+                                 size_t *n_mo, size_t *cap_mo) {
+  ko_status st = ko_yaml_expect_map(n, override_keys, r->ctx);
+  ko_ynode v;
+  if (st) return st;
+  if (ko_yaml_get(n, "materials", &v)) {
+    if (!ko_yaml_is_map(&v)) return ko_yaml_fail(r->ctx, &v, "expected a mapping of materials");
+    for (size_t i = 0; i < ko_yaml_count(&v); i++) {
+      const char *key;
+      ko_ynode m;
+      if ((st = ko_yaml_map_at(&v, i, &key, &m, r->ctx))) return st;
+      int k = find_material(r, key);
+      if (k < 0) return ko_yaml_fail(r->ctx, &m, "override of unknown material '%s'", key);
+      if ((st = parse_material(r, &m, &r->mats[k].m))) return st;
+    }
+  }
+  if (ko_yaml_get(n, "groups", &v)) {
+    if (!ko_yaml_is_map(&v)) return ko_yaml_fail(r->ctx, &v, "expected a mapping of groups");
+    for (size_t i = 0; i < ko_yaml_count(&v); i++) {
+      const char *key;
+      ko_ynode g;
+      if ((st = ko_yaml_map_at(&v, i, &key, &g, r->ctx))) return st;
+      int k = find_group(r, key);
+      if (k < 0) {
+        char list[512] = "";
+        size_t used = 0;
+        for (size_t j = 0; j < r->n_groups && used < sizeof list; j++) {
+          int w = snprintf(list + used, sizeof list - used, "%s%s", j ? ", " : "",
+                           r->groups[j].g.name);
+          if (w > 0) used += (size_t)w;
+        }
+        return ko_yaml_fail(r->ctx, &g, "override of unknown group '%s' (groups: %s)", key,
+                            list);
+      }
+      if ((st = ko_yaml_expect_map(&g, override_group_keys, r->ctx))) return st;
+      if ((st = parse_group_fields(r, &g, &r->groups[k].g))) return st;
+      if ((st = check_section(r, &g, &r->groups[k].g.section))) return st;
+    }
+  }
+  if (ko_yaml_get(n, "points", &v) && (st = parse_points(r, &v, 1))) return st;
+  if (ko_yaml_get(n, "mesh", &v) && (st = parse_mesh(r, &v))) return st;
+  if (ko_yaml_get(n, "masses", &v)) {
+    if (!ko_yaml_is_map(&v)) return ko_yaml_fail(r->ctx, &v, "expected a mapping of masses");
+    for (size_t i = 0; i < ko_yaml_count(&v); i++) {
+      const char *key;
+      ko_ynode m;
+      if ((st = ko_yaml_map_at(&v, i, &key, &m, r->ctx))) return st;
+      rd_mass_override *o = rd_push(r, (void **)mo, n_mo, cap_mo, sizeof *o);
+      if (!o) return r->ctx->status;
+      if ((st = copy_name(r, &m, key, o->name))) return st;
+      o->at = m;
+    }
+  }
+  return KO_OK;
+}
+
+/* ---- geometry ------------------------------------------------------------ */
+
+static void v_axpy(double a, const double x[3], double y[3]) {
+  y[0] += a * x[0]; y[1] += a * x[1]; y[2] += a * x[2];
+}
+static double v_dist(const double a[3], const double b[3]) {
+  double d[3];
+  ko_vec3_sub(a, b, d);
+  return ko_vec3_norm(d);
+}
+
+static void piece_at(const rd_piece *p, double s, double out[3]) {
+  if (!p->arc) {
+    for (int k = 0; k < 3; k++) out[k] = p->p0[k] + s * (p->p1[k] - p->p0[k]);
+    return;
+  }
+  double phi = s * p->theta, c = cos(phi), sn = sin(phi);
+  for (int k = 0; k < 3; k++) out[k] = p->c[k] + p->R * (c * p->u[k] + sn * p->v[k]);
+}
+
+static double piece_length(const rd_piece *p) {
+  return p->arc ? p->R * p->theta : v_dist(p->p0, p->p1);
+}
+
+static ko_status add_piece(reader *r, const rd_piece *p) {
+  rd_piece *slot = rd_push(r, (void **)&r->pieces, &r->n_pieces, &r->cap_pieces, sizeof *slot);
+  if (!slot) return r->ctx->status;
+  *slot = *p;
+  return KO_OK;
+}
+
+static ko_status add_straight(reader *r, const double a[3], const double b[3]) {
+  rd_piece p;
+  memset(&p, 0, sizeof p);
+  memcpy(p.p0, a, sizeof p.p0);
+  memcpy(p.p1, b, sizeof p.p1);
+  return add_piece(r, &p);
+}
+
+/* Arc through three points a -> b -> c (circumcircle). */
+static ko_status make_arc3(reader *r, const ko_ynode *at, const double a[3], const double b[3],
+                           const double c[3], rd_piece *p) {
+  double ab[3], ac[3], n[3], t1[3], t2[3], off[3];
+  ko_vec3_sub(b, a, ab);
+  ko_vec3_sub(c, a, ac);
+  ko_vec3_cross(ab, ac, n);
+  double n2 = ko_vec3_dot(n, n);
+  if (!(sqrt(n2) > KO_MERGE_TOL_M * (ko_vec3_norm(ab) + ko_vec3_norm(ac))))
+    return ko_yaml_fail(r->ctx, at, "the three points of the arc are on one line");
+  /* centre = a + (|ac|^2 (n x ab) + |ab|^2 (ac x n)) / (2 |n|^2) */
+  ko_vec3_cross(n, ab, t1);
+  ko_vec3_cross(ac, n, t2);
+  double sac = ko_vec3_dot(ac, ac), sab = ko_vec3_dot(ab, ab);
+  for (int k = 0; k < 3; k++) off[k] = (sac * t1[k] + sab * t2[k]) / (2.0 * n2);
+  memset(p, 0, sizeof *p);
+  p->arc = 1;
+  for (int k = 0; k < 3; k++) p->c[k] = a[k] + off[k];
+  p->R = ko_vec3_norm(off);
+  for (int k = 0; k < 3; k++) p->u[k] = -off[k] / p->R;
+  ko_vec3_normalize(n);
+  ko_vec3_cross(n, p->u, p->v);
+  double cc[3];
+  ko_vec3_sub(c, p->c, cc);
+  double th = atan2(ko_vec3_dot(cc, p->v), ko_vec3_dot(cc, p->u));
+  if (th <= 0) th += 2 * KO_PI;
+  p->theta = th;
+  return KO_OK;
+}
+
+static const char *const tube_keys[] = {"name", "group", "from", "to", "path",
+                                        "bend_radius_mm", "arc", "ref",
+                                        "element_length_mm", NULL};
+static const char *const arc_keys[] = {"from", "through", "to", NULL};
+
+/* Polyline through points P[0..n-1] with bend radius R[i] at interior
+ * corner i (0: sharp corner).  At a corner of deflection angle theta the
+ * straight parts stop at the tangent length T = R tan(theta/2) from the
+ * corner and an arc of radius R and length R theta joins them. */
+static ko_status build_polyline(reader *r, const ko_ynode *at, const ko_ynode *path,
+                                const double (*P)[3], const int *pid, size_t n,
+                                const double *R) {
+  double *T = ko_calloc(r->ctx, n, sizeof *T);
+  rd_piece *arcs = ko_calloc(r->ctx, n, sizeof *arcs);
+  ko_status st = KO_OK;
+  if (!T || !arcs) { st = r->ctx->status; goto done; }
+  for (size_t i = 0; i + 1 < n; i++) {
+    if (v_dist(P[i], P[i + 1]) <= KO_MERGE_TOL_M) {
+      st = ko_yaml_fail(r->ctx, path, "points '%s' and '%s' of the path coincide: a zero-length "
+                        "segment", r->pts[pid[i]].name, r->pts[pid[i + 1]].name);
+      goto done;
+    }
+  }
+  for (size_t i = 1; i + 1 < n; i++) {
+    double d1[3], d2[3];
+    ko_vec3_sub(P[i], P[i - 1], d1);
+    ko_vec3_sub(P[i + 1], P[i], d2);
+    ko_vec3_normalize(d1);
+    ko_vec3_normalize(d2);
+    double cth = ko_vec3_dot(d1, d2);
+    if (cth > 1) cth = 1;
+    if (cth < -1) cth = -1;
+    double th = acos(cth);
+    if (th > KO_PI - 1e-6) {
+      st = ko_yaml_fail(r->ctx, path, "the path turns back on itself at point '%s'",
+                        r->pts[pid[i]].name);
+      goto done;
+    }
+    if (th < 1e-9 || R[i] == 0) continue; /* straight through, or a sharp corner */
+    T[i] = R[i] * tan(0.5 * th);
+    rd_piece *a = &arcs[i];
+    a->arc = 1;
+    a->R = R[i];
+    a->theta = th;
+    double S[3], nrm[3];
+    memcpy(S, P[i], sizeof S);
+    v_axpy(-T[i], d1, S);
+    for (int k = 0; k < 3; k++) nrm[k] = d2[k] - cth * d1[k];
+    ko_vec3_normalize(nrm);
+    for (int k = 0; k < 3; k++) {
+      a->c[k] = S[k] + R[i] * nrm[k];
+      a->u[k] = -nrm[k];
+      a->v[k] = d1[k];
+    }
+  }
+  for (size_t i = 0; i + 1 < n; i++) {
+    double L = v_dist(P[i], P[i + 1]);
+    if (T[i] + T[i + 1] > L + KO_MERGE_TOL_M) {
+      st = ko_yaml_fail(r->ctx, at,
+                        "bend radius too large: the bends at '%s' and '%s' need %.1f mm of the "
+                        "%.1f mm segment between them", r->pts[pid[i]].name,
+                        r->pts[pid[i + 1]].name, (T[i] + T[i + 1]) / KO_MM, L / KO_MM);
+      goto done;
+    }
+    if (i > 0 && T[i] > 0 && (st = add_piece(r, &arcs[i]))) goto done;
+    double d[3], a[3], b[3];
+    ko_vec3_sub(P[i + 1], P[i], d);
+    ko_vec3_normalize(d);
+    memcpy(a, P[i], sizeof a);
+    memcpy(b, P[i + 1], sizeof b);
+    v_axpy(T[i], d, a);
+    v_axpy(-T[i + 1], d, b);
+    if (v_dist(a, b) > KO_MERGE_TOL_M && (st = add_straight(r, a, b))) goto done;
+  }
+done:
+  ko_free(T);
+  ko_free(arcs);
+  return st;
+}
+
+static ko_status parse_tube(reader *r, const ko_ynode *n, size_t index) {
+  ko_ctx *ctx = r->ctx;
+  ko_status st = ko_yaml_expect_map(n, tube_keys, ctx);
+  if (st) return st;
+  rd_tube *t = rd_push(r, (void **)&r->tubes, &r->n_tubes, &r->cap_tubes, sizeof *t);
+  if (!t) return ctx->status;
+  t->at = *n;
+  ko_ynode v, vp, va, vf, vt;
+  const char *s;
+  if (ko_yaml_get(n, "name", &v)) {
+    if ((st = ko_yaml_string(&v, &s, ctx)) || (st = copy_name(r, &v, s, t->name))) return st;
+    for (size_t i = 0; i + 1 < r->n_tubes; i++)
+      if (!strcmp(r->tubes[i].name, t->name))
+        return ko_yaml_fail(ctx, &v, "a tube named '%s' is already defined", t->name);
+  } else {
+    snprintf(t->name, sizeof t->name, "tube%zu", index + 1);
+  }
+  if ((st = ko_yaml_require(n, "group", &v, ctx)) || (st = ko_yaml_string(&v, &s, ctx)))
+    return st;
+  t->group = find_group(r, s);
+  if (t->group < 0) return ko_yaml_fail(ctx, &v, "group '%s' is not defined under 'groups'", s);
+  if (ko_yaml_get(n, "ref", &v)) {
+    if ((st = ko_yaml_numbers(&v, 3, 1.0, t->ref, ctx))) return st;
+    if (!(ko_vec3_norm(t->ref) > 0))
+      return ko_yaml_fail(ctx, &v, "the orientation vector must not be zero");
+    t->has_ref = 1;
+  }
+  if ((st = ko_yaml_opt_number(n, "element_length_mm", KO_MM, KO_Y_POSITIVE, &t->h_m, ctx)))
+    return st;
+  int has_from = ko_yaml_get(n, "from", &vf), has_to = ko_yaml_get(n, "to", &vt);
+  int has_path = ko_yaml_get(n, "path", &vp), has_arc = ko_yaml_get(n, "arc", &va);
+  int kinds = (has_from || has_to) + has_path + has_arc;
+  if (kinds != 1)
+    return ko_yaml_fail(ctx, n, "a tube needs exactly one of 'from'+'to' (straight), 'path' "
+                        "(bent polyline) or 'arc'");
+  ko_ynode vr;
+  int has_r = ko_yaml_get(n, "bend_radius_mm", &vr);
+  if (has_r && !has_path)
+    return ko_yaml_fail(ctx, &vr, "bend_radius_mm belongs to a tube with a 'path'");
+  t->first_piece = r->n_pieces;
+  if (has_from || has_to) {
+    int a, b;
+    if (!has_from || !has_to)
+      return ko_yaml_fail(ctx, n, "a straight tube needs both 'from' and 'to'");
+    if ((st = point_ref(r, &vf, &a)) || (st = point_ref(r, &vt, &b))) return st;
+    if (v_dist(r->pts[a].xyz, r->pts[b].xyz) <= KO_MERGE_TOL_M)
+      return ko_yaml_fail(ctx, &vt, "tube '%s' has zero length: '%s' and '%s' coincide",
+                          t->name, r->pts[a].name, r->pts[b].name);
+    if ((st = add_straight(r, r->pts[a].xyz, r->pts[b].xyz))) return st;
+  } else if (has_arc) {
+    int a, b, c;
+    ko_ynode x;
+    if ((st = ko_yaml_expect_map(&va, arc_keys, ctx))) return st;
+    if ((st = ko_yaml_require(&va, "from", &x, ctx)) || (st = point_ref(r, &x, &a)) ||
+        (st = ko_yaml_require(&va, "through", &x, ctx)) || (st = point_ref(r, &x, &b)) ||
+        (st = ko_yaml_require(&va, "to", &x, ctx)) || (st = point_ref(r, &x, &c)))
+      return st;
+    if (v_dist(r->pts[a].xyz, r->pts[c].xyz) <= KO_MERGE_TOL_M ||
+        v_dist(r->pts[a].xyz, r->pts[b].xyz) <= KO_MERGE_TOL_M)
+      return ko_yaml_fail(ctx, &va, "tube '%s' has zero length: its arc points coincide",
+                          t->name);
+    rd_piece p;
+    if ((st = make_arc3(r, &va, r->pts[a].xyz, r->pts[b].xyz, r->pts[c].xyz, &p))) return st;
+    if ((st = add_piece(r, &p))) return st;
+  } else {
+    size_t np = ko_yaml_count(&vp);
+    if (!ko_yaml_is_seq(&vp) || np < 2)
+      return ko_yaml_fail(ctx, &vp, "a path is a list of at least two point names");
+    double(*P)[3] = ko_calloc(ctx, np, sizeof *P);
+    int *pid = ko_calloc(ctx, np, sizeof *pid);
+    double *R = ko_calloc(ctx, np, sizeof *R);
+    if (!P || !pid || !R) st = ctx->status;
+    for (size_t i = 0; !st && i < np; i++) {
+      ko_ynode item;
+      if (!(st = ko_yaml_seq_at(&vp, i, &item, ctx)) && !(st = point_ref(r, &item, &pid[i])))
+        memcpy(P[i], r->pts[pid[i]].xyz, sizeof P[i]);
+    }
+    if (!st && has_r) {
+      if (ko_yaml_is_seq(&vr)) {
+        /* one radius per interior corner */
+        if (ko_yaml_count(&vr) != np - 2)
+          st = ko_yaml_fail(ctx, &vr, "give one bend radius per interior point of the path "
+                            "(%zu), or one for all", np - 2);
+        for (size_t i = 0; !st && i + 2 < np; i++) {
+          ko_ynode item;
+          if (!(st = ko_yaml_seq_at(&vr, i, &item, ctx)))
+            st = ko_yaml_number(&item, KO_MM, KO_Y_NONNEG, &R[i + 1], ctx);
+        }
+      } else {
+        double R0 = 0;
+        st = ko_yaml_number(&vr, KO_MM, KO_Y_NONNEG, &R0, ctx);
+        for (size_t i = 1; !st && i + 1 < np; i++) R[i] = R0;
+      }
+    }
+    if (!st) st = build_polyline(r, n, &vp, (const double(*)[3])P, pid, np, R);
+    ko_free(P);
+    ko_free(pid);
+    ko_free(R);
+    if (st) return st;
+  }
+  t = &r->tubes[r->n_tubes - 1];
+  t->n_pieces = r->n_pieces - t->first_piece;
+  double L = 0;
+  for (size_t i = 0; i < t->n_pieces; i++) L += piece_length(&r->pieces[t->first_piece + i]);
+  if (!(L > KO_MERGE_TOL_M)) return ko_yaml_fail(ctx, n, "tube '%s' has zero length", t->name);
+  return KO_OK;
+}
+
+/* Splits pieces of every tube at key points that lie on their interior
+ * (within KO_MERGE_TOL_M of the centre line, farther than that from the
+ * ends), so that a tube ending on another tube shares its node. */
+static ko_status split_at_points(reader *r) {
+  for (size_t t = 0; t < r->n_tubes; t++) {
+    for (size_t q = 0; q < r->n_pts; q++) {
+      const double *x = r->pts[q].xyz;
+      rd_tube *tb = &r->tubes[t];
+      for (size_t k = tb->first_piece; k < tb->first_piece + tb->n_pieces; k++) {
+        rd_piece *p = &r->pieces[k];
+        double s = -1;
+        double a[3], b[3];
+        piece_at(p, 0, a);
+        piece_at(p, 1, b);
+        if (v_dist(x, a) <= KO_MERGE_TOL_M || v_dist(x, b) <= KO_MERGE_TOL_M) continue;
+        if (!p->arc) {
+          double d[3], w[3];
+          ko_vec3_sub(p->p1, p->p0, d);
+          ko_vec3_sub(x, p->p0, w);
+          double L2 = ko_vec3_dot(d, d);
+          double sp = ko_vec3_dot(w, d) / L2;
+          if (sp <= 0 || sp >= 1) continue;
+          double foot[3];
+          piece_at(p, sp, foot);
+          if (v_dist(foot, x) <= KO_MERGE_TOL_M) s = sp;
+        } else {
+          double w[3], nrm[3];
+          ko_vec3_sub(x, p->c, w);
+          ko_vec3_cross(p->u, p->v, nrm);
+          double pu = ko_vec3_dot(w, p->u), pv = ko_vec3_dot(w, p->v);
+          if (fabs(ko_vec3_dot(w, nrm)) > KO_MERGE_TOL_M) continue;
+          if (fabs(sqrt(pu * pu + pv * pv) - p->R) > KO_MERGE_TOL_M) continue;
+          double phi = atan2(pv, pu);
+          if (phi < 0) phi += 2 * KO_PI;
+          if (phi <= 0 || phi >= p->theta) continue;
+          s = phi / p->theta;
+        }
+        if (s < 0) continue;
+        /* split piece k at s: k keeps [0, s], a new piece k+1 holds [s, 1] */
+        rd_piece first = *p, second = *p;
+        if (!first.arc) {
+          memcpy(first.p1, x, sizeof first.p1);
+          memcpy(second.p0, x, sizeof second.p0);
+        } else {
+          double phi = s * p->theta;
+          first.theta = phi;
+          second.theta = p->theta - phi;
+          for (int j = 0; j < 3; j++) {
+            second.u[j] = cos(phi) * p->u[j] + sin(phi) * p->v[j];
+            second.v[j] = -sin(phi) * p->u[j] + cos(phi) * p->v[j];
+          }
+        }
+        if (!rd_push(r, (void **)&r->pieces, &r->n_pieces, &r->cap_pieces, sizeof *r->pieces))
+          return r->ctx->status;
+        memmove(&r->pieces[k + 2], &r->pieces[k + 1],
+                (r->n_pieces - k - 2) * sizeof *r->pieces);
+        r->pieces[k] = first;
+        r->pieces[k + 1] = second;
+        tb = &r->tubes[t];
+        tb->n_pieces++;
+        for (size_t u = t + 1; u < r->n_tubes; u++) r->tubes[u].first_piece++;
+        break; /* a point lies on a tube once */
+      }
+    }
+  }
+  return KO_OK;
+}
+
+/* ---- nodes with merging ------------------------------------------------ */
+
+static unsigned long cell_hash(long i, long j, long k) {
+  return (unsigned long)(i * 73856093L) ^ (unsigned long)(j * 19349663L) ^
+         (unsigned long)(k * 83492791L);
+}
+
+#define KO_CELL_M 1e-4
+
+/* Node within KO_MERGE_TOL_M of x, or -1. */
+static int node_find(const reader *r, const double x[3]) {
+  long lo[3], hi[3];
+  for (int k = 0; k < 3; k++) {
+    lo[k] = (long)floor((x[k] - KO_MERGE_TOL_M) / KO_CELL_M);
+    hi[k] = (long)floor((x[k] + KO_MERGE_TOL_M) / KO_CELL_M);
+  }
+  for (long i = lo[0]; i <= hi[0]; i++)
+    for (long j = lo[1]; j <= hi[1]; j++)
+      for (long k = lo[2]; k <= hi[2]; k++) {
+        size_t b = cell_hash(i, j, k) & (r->n_bucket - 1);
+        for (int nd = r->bucket[b]; nd >= 0; nd = r->next[nd])
+          if (v_dist(r->f->xyz[nd], x) <= KO_MERGE_TOL_M) return nd;
+      }
+  return -1;
+}
+
+/* Node at x: an existing one within the tolerance, or a new one. */
+static ko_status node_at(reader *r, const double x[3], int origin, int *out) {
+  int nd = node_find(r, x);
+  if (nd >= 0) { *out = nd; return KO_OK; }
+  ko_status st = ko_frame_add_node(r->f, x, &nd, r->ctx);
+  if (st) return st;
+  if ((size_t)nd >= r->cap_next) {
+    size_t ncap = r->cap_next ? 2 * r->cap_next : 256;
+    if ((st = ko_grow(r->ctx, (void **)&r->next, r->cap_next, ncap, sizeof *r->next)) ||
+        (st = ko_grow(r->ctx, (void **)&r->origin, r->cap_next, ncap, sizeof *r->origin)))
+      return st;
+    r->cap_next = ncap;
+  }
+  if (r->f->n_nodes > r->n_bucket) {
+    /* rehash into twice the buckets */
+    size_t nb = r->n_bucket * 2;
+    int *b = ko_calloc(r->ctx, nb, sizeof *b);
+    if (!b) return r->ctx->status;
+    ko_free(r->bucket);
+    r->bucket = b;
+    r->n_bucket = nb;
+    for (size_t i = 0; i < nb; i++) r->bucket[i] = -1;
+    for (size_t i = 0; i < r->f->n_nodes; i++) {
+      const double *p = r->f->xyz[i];
+      size_t h = cell_hash((long)floor(p[0] / KO_CELL_M), (long)floor(p[1] / KO_CELL_M),
+                           (long)floor(p[2] / KO_CELL_M)) & (nb - 1);
+      r->next[i] = r->bucket[h];
+      r->bucket[h] = (int)i;
+    }
+  } else {
+    size_t h = cell_hash((long)floor(x[0] / KO_CELL_M), (long)floor(x[1] / KO_CELL_M),
+                         (long)floor(x[2] / KO_CELL_M)) & (r->n_bucket - 1);
+    r->next[nd] = r->bucket[h];
+    r->bucket[h] = nd;
+  }
+  r->origin[nd] = origin;
+  *out = nd;
+  return KO_OK;
+}
+
+/* Node of key point q, created when no tube passes through it. */
+static ko_status point_node(reader *r, int q, int *out) {
+  if (r->pts[q].node < 0) {
+    ko_status st = node_at(r, r->pts[q].xyz, -1 - q, &r->pts[q].node);
+    if (st) return st;
+  }
+  *out = r->pts[q].node;
+  return KO_OK;
+}
+
+static ko_status point_ref_node(reader *r, const ko_ynode *n, int *node) {
+  int q;
+  ko_status st = point_ref(r, n, &q);
+  return st ? st : point_node(r, q, node);
+}
+
+/* Default orientation vector: the arc's plane normal for bends, global z for
+ * straight parts, global x for a (near-)vertical element. */
+static void default_ref(const rd_piece *p, const double axis[3], double ref[3]) {
+  double z[3] = {0, 0, 1}, x[3] = {1, 0, 0};
+  if (p->arc) {
+    ko_vec3_cross(p->u, p->v, ref);
+  } else {
+    memcpy(ref, z, sizeof z);
+  }
+  double a[3] = {axis[0], axis[1], axis[2]};
+  ko_vec3_normalize(a);
+  if (fabs(ko_vec3_dot(a, ref)) > 0.99) memcpy(ref, fabs(a[0]) > 0.99 ? z : x, sizeof x);
+}
+
+static ko_status mesh_tubes(reader *r) {
+  ko_ctx *ctx = r->ctx;
+  double scale = r->opt && r->opt->element_length_scale > 0 ? r->opt->element_length_scale : 1;
+  for (size_t t = 0; t < r->n_tubes; t++) {
+    const rd_tube *tb = &r->tubes[t];
+    double h = (tb->h_m > 0 ? tb->h_m : r->h_m) * scale;
+    ko_member m;
+    memset(&m, 0, sizeof m);
+    snprintf(m.name, sizeof m.name, "%s", tb->name);
+    m.group = tb->group;
+    m.first_element = r->f->n_elements;
+    int member;
+    ko_status st = ko_frame_add_member(r->f, &m, &member, ctx);
+    if (st) return st;
+    for (size_t k = 0; k < tb->n_pieces; k++) {
+      const rd_piece *p = &r->pieces[tb->first_piece + k];
+      double L = piece_length(p);
+      size_t ne = (size_t)ceil(L / h - 1e-9);
+      if (p->arc) {
+        size_t na = (size_t)ceil(p->theta / r->max_bend_rad - 1e-9);
+        if (na > ne) ne = na;
+      }
+      if (ne < 1) ne = 1;
+      double x0[3];
+      int n0;
+      piece_at(p, 0, x0);
+      if ((st = node_at(r, x0, (int)t, &n0))) return st;
+      for (size_t i = 1; i <= ne; i++) {
+        double x1[3];
+        int n1;
+        piece_at(p, (double)i / (double)ne, x1);
+        if ((st = node_at(r, x1, (int)t, &n1))) return st;
+        if (n1 == n0)
+          return ko_yaml_fail(ctx, &tb->at, "tube '%s' has an element shorter than %g mm",
+                              tb->name, KO_MERGE_TOL_M / KO_MM);
+        ko_element e;
+        memset(&e, 0, sizeof e);
+        e.n1 = n0;
+        e.n2 = n1;
+        e.group = tb->group;
+        e.member = member;
+        double axis[3];
+        ko_vec3_sub(x1, x0, axis);
+        if (tb->has_ref) {
+          memcpy(e.ref, tb->ref, sizeof e.ref);
+          double a[3] = {axis[0], axis[1], axis[2]}, rr[3] = {e.ref[0], e.ref[1], e.ref[2]};
+          ko_vec3_normalize(a);
+          ko_vec3_normalize(rr);
+          if (fabs(ko_vec3_dot(a, rr)) > 0.999)
+            return ko_yaml_fail(ctx, &tb->at, "the orientation vector 'ref' of tube '%s' is "
+                                "parallel to the tube", tb->name);
+        } else {
+          default_ref(p, axis, e.ref);
+        }
+        if ((st = ko_frame_add_element(r->f, &e, NULL, ctx))) return st;
+        n0 = n1;
+        memcpy(x0, x1, sizeof x0);
+      }
+    }
+    r->f->members[member].n_elements = r->f->n_elements - r->f->members[member].first_element;
+  }
+  return KO_OK;
+}
+
+/* ---- links, body, masses, cases ---------------------------------------- */
+
+static const char *const link_keys[] = {"name", "independent", "dependent", "dofs", NULL};
+
+static ko_status build_link(reader *r, const ko_ynode *n, const char *default_name,
+                            const char *indep_key, const char *dep_key) {
+  ko_ctx *ctx = r->ctx;
+  ko_ynode vi, vd, v;
+  ko_rigid_link l;
+  memset(&l, 0, sizeof l);
+  ko_status st;
+  const char *s;
+  snprintf(l.name, sizeof l.name, "%s", default_name);
+  if (ko_yaml_get(n, "name", &v) &&
+      ((st = ko_yaml_string(&v, &s, ctx)) || (st = copy_name(r, &v, s, l.name))))
+    return st;
+  if ((st = ko_yaml_require(n, indep_key, &vi, ctx)) || (st = point_ref_node(r, &vi, &l.independent)))
+    return st;
+  if ((st = ko_yaml_require(n, dep_key, &vd, ctx))) return st;
+  l.dofs = KO_DOF_ALL;
+  if (ko_yaml_get(n, "dofs", &v) && (st = parse_dofs(r, &v, &l.dofs))) return st;
+  size_t nd = ko_yaml_is_seq(&vd) ? ko_yaml_count(&vd) : 1;
+  if (ko_yaml_is_seq(&vd) && !nd) return ko_yaml_fail(ctx, &vd, "the list of points is empty");
+  l.dependent = ko_calloc(ctx, nd, sizeof *l.dependent);
+  if (!l.dependent) return ctx->status;
+  l.n_dependent = nd;
+  for (size_t i = 0; !st && i < nd; i++) {
+    ko_ynode item = vd;
+    if (ko_yaml_is_seq(&vd)) st = ko_yaml_seq_at(&vd, i, &item, ctx);
+    if (!st) st = point_ref_node(r, &item, &l.dependent[i]);
+    if (!st && l.dependent[i] == l.independent)
+      st = ko_yaml_fail(ctx, &item, "a rigid link cannot tie a point to itself");
+  }
+  if (!st) st = ko_frame_add_link(r->f, &l, NULL, ctx);
+  ko_free(l.dependent);
+  return st;
+}
+
+static const char *const body_keys[] = {"point", "attach", "dofs", NULL};
+static const char *const mass_keys[] = {"name", "at", "mass_kg", "inertia_kg_m2", "bare", NULL};
+static const char *const mass_override_keys[] = {"mass_kg", "inertia_kg_m2", NULL};
+
+static ko_status mass_values(reader *r, const ko_ynode *n, ko_lumped_mass *m) {
+  ko_ynode v;
+  ko_status st = ko_yaml_opt_number(n, "mass_kg", 1.0, KO_Y_NONNEG, &m->m_kg, r->ctx);
+  if (!st && ko_yaml_get(n, "inertia_kg_m2", &v)) {
+    st = ko_yaml_numbers(&v, 3, 1.0, m->I_kg_m2, r->ctx);
+    for (int k = 0; !st && k < 3; k++)
+      if (m->I_kg_m2[k] < 0) st = ko_yaml_fail(r->ctx, &v, "inertias must not be negative");
+  }
+  return st;
+}
+
+static ko_status build_mass(reader *r, const ko_ynode *n, size_t index) {
+  ko_ctx *ctx = r->ctx;
+  ko_lumped_mass m;
+  memset(&m, 0, sizeof m);
+  ko_ynode v;
+  const char *s;
+  ko_status st = ko_yaml_expect_map(n, mass_keys, ctx);
+  if (st) return st;
+  snprintf(m.name, sizeof m.name, "mass%zu", index + 1);
+  if (ko_yaml_get(n, "name", &v) &&
+      ((st = ko_yaml_string(&v, &s, ctx)) || (st = copy_name(r, &v, s, m.name))))
+    return st;
+  for (size_t i = 0; i < r->f->n_masses; i++)
+    if (!strcmp(r->f->masses[i].name, m.name))
+      return ko_yaml_fail(ctx, n, "a mass named '%s' is already defined", m.name);
+  if ((st = ko_yaml_require(n, "at", &v, ctx)) || (st = point_ref_node(r, &v, &m.node)))
+    return st;
+  if ((st = ko_yaml_require(n, "mass_kg", &v, ctx)) || (st = mass_values(r, n, &m)) ||
+      (st = ko_yaml_opt_bool(n, "bare", &m.bare, ctx)))
+    return st;
+  return ko_frame_add_mass(r->f, &m, NULL, ctx);
+}
+
+static const char *const case_keys[] = {"supports", "loads", "measure", "torsion", NULL};
+static const char *const support_keys[] = {"at", "dofs", NULL};
+static const char *const load_keys[] = {"at", "force_N", "moment_Nm", NULL};
+static const char *const torsion_keys[] = {"at", "lever_arm_mm", NULL};
+
+static ko_status build_case(reader *r, const rd_case *rc) {
+  ko_ctx *ctx = r->ctx;
+  const ko_ynode *n = &rc->at;
+  ko_status st = ko_yaml_expect_map(n, case_keys, ctx);
+  if (st) return st;
+  ko_load_case *c;
+  if ((st = ko_frame_add_case(r->f, rc->name, &c, ctx))) return st;
+  ko_ynode v, item, x;
+  if (ko_yaml_get(n, "supports", &v)) {
+    if ((st = ko_yaml_expect_seq(&v, ctx))) return st;
+    for (size_t i = 0; i < ko_yaml_count(&v); i++) {
+      int node;
+      unsigned dofs;
+      if ((st = ko_yaml_seq_at(&v, i, &item, ctx)) ||
+          (st = ko_yaml_expect_map(&item, support_keys, ctx)) ||
+          (st = ko_yaml_require(&item, "at", &x, ctx)) || (st = point_ref_node(r, &x, &node)) ||
+          (st = ko_yaml_require(&item, "dofs", &x, ctx)) || (st = parse_dofs(r, &x, &dofs)) ||
+          (st = ko_case_add_support(c, node, dofs, ctx)))
+        return st;
+    }
+  }
+  if (ko_yaml_get(n, "loads", &v)) {
+    if ((st = ko_yaml_expect_seq(&v, ctx))) return st;
+    for (size_t i = 0; i < ko_yaml_count(&v); i++) {
+      int node;
+      double fv[6] = {0};
+      if ((st = ko_yaml_seq_at(&v, i, &item, ctx)) ||
+          (st = ko_yaml_expect_map(&item, load_keys, ctx)) ||
+          (st = ko_yaml_require(&item, "at", &x, ctx)) || (st = point_ref_node(r, &x, &node)))
+        return st;
+      int any = 0;
+      if (ko_yaml_get(&item, "force_N", &x)) {
+        if ((st = ko_yaml_numbers(&x, 3, 1.0, fv, ctx))) return st;
+        any = 1;
+      }
+      if (ko_yaml_get(&item, "moment_Nm", &x)) {
+        if ((st = ko_yaml_numbers(&x, 3, 1.0, fv + 3, ctx))) return st;
+        any = 1;
+      }
+      if (!any) return ko_yaml_fail(ctx, &item, "a load needs force_N and/or moment_Nm");
+      if ((st = ko_case_add_load(c, node, fv, ctx))) return st;
+    }
+  }
+  if (ko_yaml_get(n, "measure", &v)) {
+    if (!ko_yaml_is_map(&v))
+      return ko_yaml_fail(ctx, &v, "measure is a mapping of label: point name");
+    for (size_t i = 0; i < ko_yaml_count(&v); i++) {
+      const char *label;
+      int node;
+      char buf[KO_NAME_MAX];
+      if ((st = ko_yaml_map_at(&v, i, &label, &item, ctx)) ||
+          (st = copy_name(r, &item, label, buf)) || (st = point_ref_node(r, &item, &node)) ||
+          (st = ko_case_add_measure(c, buf, node, ctx)))
+        return st;
+    }
+  }
+  if (ko_yaml_get(n, "torsion", &v)) {
+    if ((st = ko_yaml_expect_map(&v, torsion_keys, ctx)) ||
+        (st = ko_yaml_require(&v, "at", &x, ctx)) ||
+        (st = point_ref_node(r, &x, &c->torsion_node)) ||
+        (st = ko_yaml_req_number(&v, "lever_arm_mm", KO_MM, KO_Y_POSITIVE, &c->lever_arm_m, ctx)))
+      return st;
+  }
+  if (!c->n_supports && !c->n_loads)
+    return ko_yaml_fail(ctx, n, "load case '%s' has neither supports nor loads", rc->name);
+  return KO_OK;
+}
+
+/* ---- connectivity --------------------------------------------------------- */
+
+static int uf_find(int *parent, int i) {
+  while (parent[i] != i) {
+    parent[i] = parent[parent[i]];
+    i = parent[i];
+  }
+  return i;
+}
+
+static void origin_text(const reader *r, int origin, char *buf, size_t size, const ko_ynode **at) {
+  if (origin >= 0) {
+    snprintf(buf, size, "tube '%s'", r->tubes[origin].name);
+    *at = &r->tubes[origin].at;
+  } else {
+    snprintf(buf, size, "point '%s'", r->pts[-1 - origin].name);
+    *at = &r->pts[-1 - origin].at;
+  }
+}
+
+/* All nodes must form one structure through elements (present or not) and
+ * rigid links. */
+static ko_status check_connected(reader *r) {
+  size_t n = r->f->n_nodes;
+  if (!n) return ko_yaml_fail(r->ctx, &r->root_last, "the frame has no tubes");
+  int *parent = ko_calloc(r->ctx, n, sizeof *parent);
+  if (!parent) return r->ctx->status;
+  for (size_t i = 0; i < n; i++) parent[i] = (int)i;
+  for (size_t e = 0; e < r->f->n_elements; e++) {
+    int a = uf_find(parent, r->f->elements[e].n1), b = uf_find(parent, r->f->elements[e].n2);
+    parent[a] = b;
+  }
+  for (size_t l = 0; l < r->f->n_links; l++)
+    for (size_t k = 0; k < r->f->links[l].n_dependent; k++) {
+      int a = uf_find(parent, r->f->links[l].independent),
+          b = uf_find(parent, r->f->links[l].dependent[k]);
+      parent[a] = b;
+    }
+  int root0 = uf_find(parent, 0);
+  ko_status st = KO_OK;
+  for (size_t i = 1; i < n; i++) {
+    if (uf_find(parent, (int)i) == root0) continue;
+    char a[160], b[160];
+    const ko_ynode *at0, *at;
+    origin_text(r, r->origin[0], a, sizeof a, &at0);
+    origin_text(r, r->origin[i], b, sizeof b, &at);
+    const double *x = r->f->xyz[i];
+    st = ko_yaml_fail(r->ctx, at,
+                      "the frame is not connected: %s (node at %.1f, %.1f, %.1f mm) is joined "
+                      "to %s by no tube or rigid link (tubes meet only at shared key points)",
+                      b, x[0] / KO_MM, x[1] / KO_MM, x[2] / KO_MM, a);
+    break;
+  }
+  ko_free(parent);
+  return st;
+}
+
+/* ---- the reader ------------------------------------------------------------ */
+
+static const char *const root_keys[] = {"name", "description", "extend", "mesh", "materials",
+                                        "groups", "points", "tubes", "links", "body",
+                                        "masses", "cases", "overrides", "vehicle", NULL};
+static const char *const hub_names[KO_NWHEELS] = {"hub_fl", "hub_fr", "hub_rl", "hub_rr"};
+
+static void reader_free(reader *r) {
+  ko_free(r->pts);
+  ko_free(r->groups);
+  ko_free(r->mats);
+  ko_free(r->tube_nodes);
+  ko_free(r->link_nodes);
+  ko_free(r->mass_nodes);
+  ko_free(r->cases);
+  ko_free(r->tubes);
+  ko_free(r->pieces);
+  ko_free(r->bucket);
+  ko_free(r->next);
+  ko_free(r->origin);
+}
+
+static ko_status read_chain(reader *r, const ko_yaml_chain *chain, rd_mass_override **mo,
+                            size_t *n_mo, size_t *cap_mo) {
+  ko_ctx *ctx = r->ctx;
+  ko_status st = KO_OK;
+  for (size_t d = 0; d < chain->n; d++) {
+    ko_ynode root, v;
+    if ((st = ko_yaml_root(chain->docs[d], &root, ctx))) return st;
+    if ((st = ko_yaml_expect_map(&root, root_keys, ctx))) return st;
+    r->root_last = root;
+    if (ko_yaml_get(&root, "name", &v)) {
+      const char *s;
+      if ((st = ko_yaml_string(&v, &s, ctx)) || (st = copy_name(r, &v, s, r->name))) return st;
+    }
+    if (ko_yaml_get(&root, "description", &v) && !ko_yaml_is_scalar(&v))
+      return ko_yaml_fail(ctx, &v, "description is a string");
+    if (ko_yaml_get(&root, "mesh", &v) && (st = parse_mesh(r, &v))) return st;
+    if (ko_yaml_get(&root, "materials", &v) && (st = parse_materials(r, &v))) return st;
+    if (ko_yaml_get(&root, "groups", &v) && (st = parse_groups(r, &v))) return st;
+    if (ko_yaml_get(&root, "points", &v)) {
+      if ((st = parse_points(r, &v, 0))) return st;
+      r->points_at = v;
+      r->has_points_at = 1;
+    }
+    if (ko_yaml_get(&root, "tubes", &v) &&
+        (st = collect_seq(r, &v, &r->tube_nodes, &r->n_tube_nodes, &r->cap_tube_nodes)))
+      return st;
+    if (ko_yaml_get(&root, "links", &v) &&
+        (st = collect_seq(r, &v, &r->link_nodes, &r->n_link_nodes, &r->cap_link_nodes)))
+      return st;
+    if (ko_yaml_get(&root, "masses", &v) &&
+        (st = collect_seq(r, &v, &r->mass_nodes, &r->n_mass_nodes, &r->cap_mass_nodes)))
+      return st;
+    if (ko_yaml_get(&root, "cases", &v) && (st = collect_cases(r, &v))) return st;
+    if (ko_yaml_get(&root, "body", &v)) {
+      r->body = v;
+      r->has_body = 1;
+    }
+    /* `vehicle` belongs to the vehicle reader: accepted and skipped here. */
+    if (ko_yaml_get(&root, "overrides", &v) && (st = apply_overrides(r, &v, mo, n_mo, cap_mo)))
+      return st;
+  }
+  return st;
+}
+
+static ko_status build(reader *r, const rd_mass_override *mo, size_t n_mo) {
+  ko_ctx *ctx = r->ctx;
+  ko_status st;
+  /* materials and groups */
+  for (size_t i = 0; i < r->n_mats; i++)
+    if ((st = ko_frame_add_material(r->f, &r->mats[i].m, NULL, ctx))) return st;
+  for (size_t i = 0; i < r->n_groups; i++)
+    if ((st = ko_frame_add_group(r->f, &r->groups[i].g, NULL, ctx))) return st;
+  /* hubs must be defined */
+  for (int w = 0; w < KO_NWHEELS; w++) {
+    if (find_point(r, hub_names[w]) >= 0) continue;
+    const ko_ynode *at = r->has_points_at ? &r->points_at : &r->root_last;
+    ko_ynode here = *at;
+    snprintf(here.keypath, sizeof here.keypath, "points.%s", hub_names[w]);
+    return ko_yaml_fail(ctx, &here, "missing hub point '%s': the four hub centres hub_fl, "
+                        "hub_fr, hub_rl, hub_rr must be defined under 'points'", hub_names[w]);
+  }
+  /* geometry and mesh */
+  for (size_t i = 0; i < r->n_tube_nodes; i++)
+    if ((st = parse_tube(r, &r->tube_nodes[i], i))) return st;
+  if ((st = split_at_points(r))) return st;
+  r->n_bucket = 1024;
+  r->bucket = ko_calloc(ctx, r->n_bucket, sizeof *r->bucket);
+  if (!r->bucket) return ctx->status;
+  for (size_t i = 0; i < r->n_bucket; i++) r->bucket[i] = -1;
+  if ((st = mesh_tubes(r))) return st;
+  for (size_t q = 0; q < r->n_pts; q++) r->pts[q].node = node_find(r, r->pts[q].xyz);
+  /* hubs, body, links, masses, cases (creating nodes at off-tube points) */
+  for (int w = 0; w < KO_NWHEELS; w++)
+    if ((st = point_node(r, find_point(r, hub_names[w]), &r->f->hub[w]))) return st;
+  if (r->has_body) {
+    ko_ynode v;
+    if ((st = ko_yaml_expect_map(&r->body, body_keys, ctx)) ||
+        (st = ko_yaml_require(&r->body, "point", &v, ctx)) ||
+        (st = point_ref_node(r, &v, &r->f->body_node)))
+      return st;
+    if (ko_yaml_get(&r->body, "attach", &v)) {
+      ko_ynode mapn = r->body;
+      if ((st = build_link(r, &mapn, "body_spider", "point", "attach"))) return st;
+    }
+  }
+  for (size_t i = 0; i < r->n_link_nodes; i++) {
+    char def[KO_NAME_MAX];
+    snprintf(def, sizeof def, "link%zu", i + 1);
+    if ((st = ko_yaml_expect_map(&r->link_nodes[i], link_keys, ctx)) ||
+        (st = build_link(r, &r->link_nodes[i], def, "independent", "dependent")))
+      return st;
+  }
+  for (size_t i = 0; i < r->n_mass_nodes; i++)
+    if ((st = build_mass(r, &r->mass_nodes[i], i))) return st;
+  for (size_t i = 0; i < n_mo; i++) {
+    ko_lumped_mass *m = NULL;
+    for (size_t k = 0; k < r->f->n_masses; k++)
+      if (!strcmp(r->f->masses[k].name, mo[i].name)) m = &r->f->masses[k];
+    if (!m) return ko_yaml_fail(ctx, &mo[i].at, "override of unknown mass '%s'", mo[i].name);
+    if ((st = ko_yaml_expect_map(&mo[i].at, mass_override_keys, ctx)) ||
+        (st = mass_values(r, &mo[i].at, m)))
+      return st;
+  }
+  for (size_t i = 0; i < r->n_cases; i++)
+    if ((st = build_case(r, &r->cases[i]))) return st;
+  /* named points: every key point that has a node */
+  for (size_t q = 0; q < r->n_pts; q++)
+    if (r->pts[q].node >= 0 && (st = ko_frame_add_point(r->f, r->pts[q].name, r->pts[q].node, ctx)))
+      return st;
+  return check_connected(r);
+}
+
+ko_status ko_io_read_frame_opts(const char *path, const ko_io_frame_options *opt,
+                                ko_frame **out, ko_ctx *ctx) {
+  *out = NULL;
+  if (opt && !(opt->element_length_scale >= 0 && isfinite(opt->element_length_scale)))
+    return ko_fail(ctx, KO_ERR_USAGE, "element_length_scale must be a positive number");
+  reader r;
+  memset(&r, 0, sizeof r);
+  r.ctx = ctx;
+  r.opt = opt;
+  r.h_m = KO_DEFAULT_ELEMENT_M;
+  r.max_bend_rad = KO_DEFAULT_MAX_BEND_DEG * KO_DEG;
+  rd_mass_override *mo = NULL;
+  size_t n_mo = 0, cap_mo = 0;
+  ko_yaml_chain chain = {0};
+  ko_status st = ko_yaml_chain_load(path, "extend", &chain, ctx);
+  if (st) goto done;
+  /* the default material */
+  rd_material *steel = rd_push(&r, (void **)&r.mats, &r.n_mats, &r.cap_mats, sizeof *steel);
+  if (!steel) { st = ctx->status; goto done; }
+  snprintf(steel->m.name, sizeof steel->m.name, "steel");
+  steel->m.E_Pa = 206 * KO_GPA;
+  steel->m.G_Pa = steel->m.E_Pa / 2.6;
+  steel->m.rho_kg_per_m3 = 7850;
+  steel->m.yield_Pa = 700 * KO_MPA;
+  if ((st = read_chain(&r, &chain, &mo, &n_mo, &cap_mo))) goto done;
+  if ((st = ko_frame_create(&r.f, ctx))) goto done;
+  if (!r.name[0]) {
+    const char *base = strrchr(path, '/');
+    base = base ? base + 1 : path;
+    snprintf(r.name, sizeof r.name, "%s", base);
+    char *dot = strrchr(r.name, '.');
+    if (dot && dot != r.name) *dot = '\0';
+  }
+  snprintf(r.f->name, sizeof r.f->name, "%s", r.name);
+  if ((st = build(&r, mo, n_mo))) goto done;
+  *out = r.f;
+  r.f = NULL;
+done:
+  ko_frame_destroy(&r.f);
+  ko_free(mo);
+  reader_free(&r);
+  ko_yaml_chain_free(&chain);
+  return st;
+}
+
+ko_status ko_io_read_frame(const char *path, ko_frame **out, ko_ctx *ctx) {
+  return ko_io_read_frame_opts(path, NULL, out, ctx);
+}
