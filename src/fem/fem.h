@@ -213,6 +213,57 @@ double ko_element_length(const ko_frame *f, size_t e);
  * are not frame mass. */
 ko_status ko_frame_group_masses(const ko_frame *f, double *out, double *total, ko_ctx *ctx);
 
+/* ===== Beam element (src/fem/element.c, docs/fem.md 1) ===================
+ * Owner: femstatic.  Two-node 3D Timoshenko beam, 12 DOF in the order
+ * (u v w rx ry rz) at node 1 then node 2, local axes from ko_beam_axes. */
+typedef struct ko_beam {
+  double L_m;             /* length */
+  double E_Pa, G_Pa;      /* Young's and shear moduli */
+  double rho_kg_per_m3;   /* density */
+  ko_section_props p;     /* section (A, Iy, Iz, J, shear areas, fibre distances) */
+} ko_beam;
+
+/* Local axes of a beam from x1 to x2 with orientation vector ref (Nastran):
+ * rows of R (row-major 3x3) are the local x, y, z unit vectors in global axes (x along the
+ * beam, y in the plane of x and ref, z = x cross y); *L_m the length.
+ * KO_ERR_INPUT on zero length or ref parallel to the axis. */
+ko_status ko_beam_axes(const double x1[3], const double x2[3], const double ref[3],
+                       double R[9], double *L_m, ko_ctx *ctx);
+/* Shear-flexibility ratios phi_y = 12 E Iz / (G Asy L^2) (bending in x-y) and
+ * phi_z = 12 E Iy / (G Asz L^2) (bending in x-z); 0 when a shear area is 0. */
+double ko_beam_phi_y(const ko_beam *b);
+double ko_beam_phi_z(const ko_beam *b);
+/* Matrices are 12x12 row-major (A[12 i + j]).
+ * Local stiffness (Przemieniecki 1968 eq. 5.116, docs/fem.md 1.2). */
+void ko_beam_stiffness_local(const ko_beam *b, double K[144]);
+/* Local 12x12 mass: consistent Timoshenko with rotary inertia (Przemieniecki
+ * eq. 11.41), or lumped (docs/fem.md 1.3). */
+void ko_beam_mass_local(const ko_beam *b, int lumped, double M[144]);
+/* The one transformation: Ag = T^T Al T, T = diag(R, R, R, R). */
+void ko_beam_rotate(const double R[9], const double Al[144], double Ag[144]);
+/* ul = T ug (global element DOF vector to local). */
+void ko_beam_to_local(const double R[9], const double ug[12], double ul[12]);
+/* Beam data and axes of element e of f (current group section). */
+ko_status ko_element_beam(const ko_frame *f, size_t e, ko_beam *b, double R[9],
+                          ko_ctx *ctx);
+/* Global 12x12 stiffness K and mass M (either may be NULL) of element e;
+ * zero when its group is absent. */
+ko_status ko_element_matrices(const ko_frame *f, size_t e, int lumped, double K[144],
+                              double M[144], ko_ctx *ctx);
+
+/* End forces of an element from the full displacement vector.  Section forces
+ * at end 0 (node n1) and end 1 (node n2), local axes, on the face whose
+ * outward normal is +x (N > 0 tension): N, shears Vy Vz, torque T, bending
+ * My Mz; the peak von Mises stress in the wall at each end (docs/fem.md 1.5). */
+typedef struct ko_element_forces {
+  double N_N[2], Vy_N[2], Vz_N[2];
+  double T_Nm[2], My_Nm[2], Mz_Nm[2];
+  double von_mises_Pa[2];
+  double end_force_local[12]; /* K_local u_local: forces the nodes exert on the element */
+} ko_element_forces;
+ko_status ko_element_forces_compute(const ko_frame *f, size_t e, const double *u_full,
+                                    ko_element_forces *out, ko_ctx *ctx);
+
 /* ===== Finite-element analysis (assembly, factorisation, solves) =========
  * Contract shared by static analysis, condensation, modes and FRF.
  * DOFs: 6 per node (ux uy uz rx ry rz), "full" vectors have 6*n_nodes
@@ -276,6 +327,52 @@ ko_status ko_condenser_run(ko_condenser *c, const ko_frame *f, ko_hub_compliance
 /* One-shot convenience: create, run, destroy. */
 ko_status ko_fem_condense(const ko_frame *f, ko_hub_compliance *out, ko_ctx *ctx);
 
+/* ===== More of the FEM workspace, static analysis (femstatic) ============ */
+/* Solves K x = b on the reduced DOFs for nrhs column-major right-hand sides
+ * (n_free x nrhs), after ko_fem_factor.  x may alias nothing. */
+ko_status ko_fem_solve_reduced(ko_fem *fem, size_t nrhs, const double *b_red, double *x_red,
+                               ko_ctx *ctx);
+/* Reduced index of full DOF 6*node+dof, or -1 when it is fixed, dependent,
+ * or not part of the model. */
+long ko_fem_reduced_index(const ko_fem *fem, size_t full_dof);
+/* Reactions at the supported DOFs (N, N m; zero elsewhere), r = T0^T (K u - f)
+ * with T0 the constraint map onto all independent DOFs (docs/fem.md 3).
+ * u_full from ko_fem_solve, f_full the applied loads. */
+ko_status ko_fem_reactions(const ko_fem *fem, const ko_frame *f, const double *u_full,
+                           const double *f_full, double *r_full, ko_ctx *ctx);
+/* Wall time (s) of the last ko_fem_assemble and ko_fem_factor (benchmarks). */
+double ko_fem_assemble_seconds(const ko_fem *fem);
+double ko_fem_factor_seconds(const ko_fem *fem);
+
+/* Result of a static load case (DESIGN.md 3.1-3.2). */
+typedef struct ko_static_result {
+  size_t n_nodes;
+  size_t n_free;            /* reduced DOFs */
+  double *u_full;           /* 6 n_nodes displacements (m, rad) */
+  double *reaction_full;    /* 6 n_nodes support reactions (N, N m) */
+  double load_sum_N[3];     /* sum of applied forces */
+  double reaction_sum_N[3]; /* sum of reaction forces (= -load_sum_N) */
+  size_t n_elements;
+  ko_element_forces *elements; /* per element end forces and stresses */
+  double max_von_mises_Pa;     /* over present elements, both ends */
+  long max_von_mises_element;  /* its element, -1 when none */
+  /* Bench test (paper eq. 14), when the case has a torsion node: */
+  double torsion_load_N;       /* |Fz| at the torsion node */
+  double torsion_dz_m;         /* |uz| there */
+  double torsional_stiffness_Nmm_per_deg; /* F b^2 / dy, 0 when not a torsion test */
+} ko_static_result;
+
+/* Solves load case lc of frame f: assembles, factorises (KO_ERR_MECHANISM
+ * naming node and DOF), solves, recovers reactions and element stresses.
+ * Free *out with ko_static_result_destroy. */
+ko_status ko_static_solve(const ko_frame *f, const ko_load_case *lc, ko_static_result **out,
+                          ko_ctx *ctx);
+void ko_static_result_destroy(ko_static_result **r);
+
+/* Per-call timing of the condenser (benchmarks): s of the last run. */
+double ko_condenser_seconds(const ko_condenser *c);
+size_t ko_condenser_n_free(const ko_condenser *c);
+
 /* ===== Natural modes and harmonic response (DESIGN.md 3.4) ==============
  * Owner: femmodes (src/fem/modes.c, src/fem/frf.c).  See docs/modes.md. */
 
@@ -297,7 +394,7 @@ typedef struct ko_eigs {
   double *lambda; /* omega^2, rad^2/s^2 */
   double *phi;    /* n_dof x n, column-major; phi_j^T M phi_k = delta_jk */
   double sigma;   /* the shift used, rad^2/s^2 */
-  double max_residual; /* max_k |K phi - lambda M phi| / (|K phi| + max(|lambda|,|sigma|) |M phi|) */
+  double max_residual; /* max_k |K phi - lambda M phi| / ((|K|_1 + |lambda| |M|_1) |phi|) */
   int n_restarts;      /* ARPACK iterations (iparam[2]) of the last run */
   int n_op;            /* applications of OP = (K - sigma M)^-1 M */
 } ko_eigs;
@@ -309,7 +406,7 @@ typedef struct ko_eigs {
  * triangle stored (stype 1), int or long indices, M positive definite; they
  * are borrowed.  cm is used for the factorisation (its supernodal/final_ll
  * settings are restored on return).  KO_ERR_NOT_CONVERGED when ARPACK stops
- * at maxiter or a residual exceeds 1e-6; KO_ERR_SOLVER when K - sigma M is
+ * at maxiter or a backward error exceeds 1e-8; KO_ERR_SOLVER when K - sigma M is
  * singular (sigma is an eigenvalue).  Free *out with ko_eigs_destroy. */
 ko_status ko_eigs_solve(const cholmod_sparse *K, const cholmod_sparse *M,
                         const ko_eigs_options *opt, ko_eigs **out, cholmod_common *cm,
