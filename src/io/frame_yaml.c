@@ -329,7 +329,9 @@ static ko_status parse_groups(reader *r, const ko_ynode *map) {
     }
     g->g.section.kind = (ko_section_kind)kind;
     if ((st = parse_group_fields(r, &v, &g->g))) return st;
-    if ((st = check_section(r, &v, &g->g.section))) return st;
+    ko_ynode vt;
+    if ((st = check_section(r, ko_yaml_get(&v, "t_mm", &vt) ? &vt : &v, &g->g.section)))
+      return st;
   }
   return KO_OK;
 }
@@ -456,7 +458,10 @@ static ko_status apply_overrides(reader *r, const ko_ynode *n, rd_mass_override 
       }
       if ((st = ko_yaml_expect_map(&g, override_group_keys, r->ctx))) return st;
       if ((st = parse_group_fields(r, &g, &r->groups[k].g))) return st;
-      if ((st = check_section(r, &g, &r->groups[k].g.section))) return st;
+      ko_ynode vt;
+      if ((st = check_section(r, ko_yaml_get(&g, "t_mm", &vt) ? &vt : &g,
+                              &r->groups[k].g.section)))
+        return st;
     }
   }
   if (ko_yaml_get(n, "points", &v) && (st = parse_points(r, &v, 1))) return st;

@@ -1,0 +1,3 @@
+# a negative diameter
+groups:
+  main: {od_mm: -30, t_mm: 2}
