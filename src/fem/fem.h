@@ -108,6 +108,8 @@ typedef struct ko_rigid_link {
   int *dependent;
   size_t n_dependent;
   unsigned dofs; /* KO_DOF_* mask of the dependent nodes' DOFs tied */
+  int body;      /* 1: the mass-body spider (body node <-> seat/engine/steering mounts);
+                    left out of bare-frame analyses (ko_fem_options.bare, cases with bare) */
 } ko_rigid_link;
 
 /* A lumped mass (CONM2-like) at a node.  Masses with bare == 0 belong to the
@@ -148,6 +150,8 @@ typedef struct ko_load_case {
   size_t n_measure;
   int torsion_node;      /* loaded point for K_T, or -1 */
   double lever_arm_m;    /* b, 0 when not a torsion test */
+  int bare;              /* 1: the frame alone, as on the test bench: links with body
+                            set and non-bare lumped masses are left out */
 } ko_load_case;
 
 typedef struct ko_frame {

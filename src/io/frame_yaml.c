@@ -1042,7 +1042,8 @@ static ko_status build_mass(reader *r, const ko_ynode *n, size_t index) {
   return ko_frame_add_mass(r->f, &m, NULL, ctx);
 }
 
-static const char *const case_keys[] = {"supports", "loads", "measure", "torsion", NULL};
+static const char *const case_keys[] = {"supports", "loads", "measure", "torsion", "bare",
+                                        NULL};
 static const char *const support_keys[] = {"at", "dofs", NULL};
 static const char *const load_keys[] = {"at", "force_N", "moment_Nm", NULL};
 static const char *const torsion_keys[] = {"at", "lever_arm_mm", NULL};
@@ -1055,6 +1056,7 @@ static ko_status build_case(reader *r, const rd_case *rc) {
   ko_load_case *c;
   if ((st = ko_frame_add_case(r->f, rc->name, &c, ctx))) return st;
   ko_ynode v, item, x;
+  if ((st = ko_yaml_opt_bool(n, "bare", &c->bare, ctx))) return st;
   if (ko_yaml_get(n, "supports", &v)) {
     if ((st = ko_yaml_expect_seq(&v, ctx))) return st;
     for (size_t i = 0; i < ko_yaml_count(&v); i++) {
@@ -1277,6 +1279,7 @@ static ko_status build(reader *r, const rd_mass_override *mo, size_t n_mo) {
     if (ko_yaml_get(&r->body, "attach", &v)) {
       ko_ynode mapn = r->body;
       if ((st = build_link(r, &mapn, "body_spider", "point", "attach"))) return st;
+      r->f->links[r->f->n_links - 1].body = 1;
     }
   }
   for (size_t i = 0; i < r->n_link_nodes; i++) {

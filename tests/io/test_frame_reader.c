@@ -126,13 +126,15 @@ int main(void) {
   KO_CHECK(f->n_links == 3);
   KO_CHECK(!strcmp(f->links[0].name, "body_spider") && f->links[0].n_dependent == 2 &&
            f->links[0].dofs == (KO_DOF_TX | KO_DOF_TY | KO_DOF_TZ));
-  KO_CHECK(f->links[0].independent == f->body_node);
+  KO_CHECK(f->links[0].independent == f->body_node && f->links[0].body);
+  KO_CHECK(!f->links[1].body);
   KO_CHECK(f->links[1].dofs == KO_DOF_ALL && f->links[1].dependent[0] == f->hub[KO_FL]);
   KO_CHECK(f->n_masses == 2 && f->masses[0].m_kg == 75 && !f->masses[0].bare &&
            f->masses[1].bare && f->masses[0].I_kg_m2[2] == 7);
   const ko_load_case *c = ko_frame_find_case(f, "twist");
   KO_CHECK(c != NULL);
   if (c) {
+    KO_CHECK(c->bare);
     KO_CHECK(c->n_supports == 2 && c->supports[0].dofs == KO_DOF_ALL);
     KO_CHECK(c->n_loads == 1 && c->loads[0].f[2] == -100);
     KO_CHECK(c->n_measure == 2 && !strcmp(c->measure_names[1], "right"));

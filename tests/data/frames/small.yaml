@@ -47,6 +47,7 @@ masses:
   - {name: plate, at: ml, mass_kg: 1.5, bare: true}
 cases:
   twist:
+    bare: true
     supports:
       - {at: rl, dofs: all}
       - {at: rr, dofs: 123456}
