@@ -74,4 +74,34 @@ struct ko_vehicle;
 ko_status ko_io_read_vehicle(const char *path, const ko_frame *frame,
                              struct ko_vehicle *out, ko_ctx *ctx);
 
+/* ===== Problem files (objectives/NAME.yaml, docs/problem-format.md) =====
+ * Reads a problem file into *out (caller owns: ko_problem_destroy, optim.h):
+ * paths resolved against the file's directory, mm/MPa/N mm per deg to SI,
+ * bounds checked against the regulations unless `regulations: off`, and the
+ * SHA-256 of the problem text and the files it names.  KO_ERR_INPUT with
+ * file, line, column and key on bad input. */
+struct ko_problem;
+ko_status ko_io_read_problem(const char *path, struct ko_problem **out, ko_ctx *ctx);
+/* Writes design x (SI) of sub-problem sub as a frame file that extends the
+ * problem's base frame with group overrides (every command reads it);
+ * comment goes in a header line. */
+ko_status ko_io_write_design(const char *path, const struct ko_problem *p, size_t sub,
+                             const double *x, const char *comment, ko_ctx *ctx);
+
+/* ===== Maneuver files (objectives/maneuvers/NAME.yaml) ====================
+ * Reads a maneuver (kind sine, table, corner or circle, and its solver
+ * block; keys in docs/dynamics.md) into *out, starting from
+ * ko_maneuver_default for its kind.  deg, ms and g are converted to SI.
+ * KO_ERR_INPUT with file, line, column and key on bad input. */
+struct ko_maneuver;
+ko_status ko_io_read_maneuver(const char *path, struct ko_maneuver *out, ko_ctx *ctx);
+
+/* ===== Mode shapes for ParaView (src/io/vtk_modes.c, owner femmodes) =====
+ * Legacy VTK ASCII POLYDATA: the frame's nodes (m) and present elements as
+ * lines, field data frequency_Hz, and one point vector field mode_1, mode_2,
+ * ... per elastic mode of m (rigid-body modes left out), each scaled to a
+ * largest nodal translation of 1.  KO_ERR_IO naming the file on failure. */
+ko_status ko_vtk_write_modes(const char *path, const ko_frame *f, const ko_modes *m,
+                             ko_ctx *ctx);
+
 #endif

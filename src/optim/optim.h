@@ -327,6 +327,20 @@ typedef struct ko_sub_record {
 ko_status ko_rundb_put_sub(ko_rundb *db, long long run_id, const ko_sub_record *r,
                            ko_ctx *ctx);
 
+/* Every evaluation of a run in (sub, seq) order, for convergence plots:
+ * the objective metric (NAN for a failed candidate), feasibility, the
+ * sub-problem.  Free with ko_run_history_free. */
+typedef struct ko_run_history {
+  size_t n;
+  double *objective;
+  int *feasible;
+  size_t *sub;
+  int *snap; /* 1: the catalogue re-evaluation */
+} ko_run_history;
+ko_status ko_rundb_load_history(ko_rundb *db, long long run_id, ko_run_history *out,
+                                ko_ctx *ctx);
+void ko_run_history_free(ko_run_history *h);
+
 /* Number of evaluation rows of a run (all sub-problems). */
 ko_status ko_rundb_count_evals(ko_rundb *db, long long run_id, long long *n, ko_ctx *ctx);
 

@@ -431,3 +431,49 @@ ko_status ko_rundb_count_evals(ko_rundb *db, long long run_id, long long *n, ko_
   sqlite3_finalize(q);
   return s;
 }
+
+void ko_run_history_free(ko_run_history *h) {
+  if (!h) return;
+  ko_free(h->objective);
+  ko_free(h->feasible);
+  ko_free(h->sub);
+  ko_free(h->snap);
+  memset(h, 0, sizeof *h);
+}
+
+ko_status ko_rundb_load_history(ko_rundb *db, long long run_id, ko_run_history *out,
+                                ko_ctx *ctx) {
+  memset(out, 0, sizeof *out);
+  long long n = 0;
+  ko_status s = ko_rundb_count_evals(db, run_id, &n, ctx);
+  if (s) return s;
+  size_t cap = n > 0 ? (size_t)n : 1;
+  out->objective = ko_calloc(ctx, cap, sizeof *out->objective);
+  out->feasible = ko_calloc(ctx, cap, sizeof *out->feasible);
+  out->sub = ko_calloc(ctx, cap, sizeof *out->sub);
+  out->snap = ko_calloc(ctx, cap, sizeof *out->snap);
+  if (!out->objective || !out->feasible || !out->sub || !out->snap) {
+    ko_run_history_free(out);
+    return ctx->status;
+  }
+  sqlite3_stmt *q = NULL;
+  if (sqlite3_prepare_v2(db->db,
+                         "SELECT objective, feasible, sub, phase FROM evaluations WHERE "
+                         "run_id = ? ORDER BY sub, seq",
+                         -1, &q, NULL) != SQLITE_OK) {
+    ko_run_history_free(out);
+    return db_fail(db, ctx, "query evaluations");
+  }
+  sqlite3_bind_int64(q, 1, run_id);
+  while (out->n < cap && sqlite3_step(q) == SQLITE_ROW) {
+    out->objective[out->n] =
+        sqlite3_column_type(q, 0) == SQLITE_NULL ? NAN : sqlite3_column_double(q, 0);
+    out->feasible[out->n] = sqlite3_column_int(q, 1);
+    out->sub[out->n] = (size_t)sqlite3_column_int64(q, 2);
+    const unsigned char *ph = sqlite3_column_text(q, 3);
+    out->snap[out->n] = ph && !strcmp((const char *)ph, "snap");
+    out->n++;
+  }
+  sqlite3_finalize(q);
+  return KO_OK;
+}

@@ -1,0 +1,560 @@
+/* Reader of problem files (objectives/NAME.yaml, docs/problem-format.md):
+ * frame, maneuvers, design variables in mm, presence switches, objective,
+ * constraints, algorithm.  Converts mm, MPa and N mm/deg to SI; checks bounds
+ * against the regulations; hashes the problem text and the files it names so
+ * a changed input is a new run.  No physics here. */
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "io/io.h"
+#include "io/yaml_impl.h"
+#include "optim/optim.h"
+
+/* N m/rad per N mm/deg */
+#define KO_NMM_PER_DEG (1e-3 / KO_DEG)
+
+static void pos_of(const ko_ynode *n, ko_src_pos *pos) {
+  snprintf(pos->file, sizeof pos->file, "%s", n->doc ? n->doc->path : "");
+  pos->line = n->line;
+  pos->column = n->column;
+  snprintf(pos->key, sizeof pos->key, "%s", n->keypath);
+}
+
+static ko_status read_text(const char *path, char **out, size_t *len, ko_ctx *ctx) {
+  *out = NULL;
+  FILE *f = fopen(path, "rb");
+  if (!f) return ko_fail_at(ctx, KO_ERR_IO, path, 0, 0, NULL, "cannot open: %s", strerror(errno));
+  size_t cap = 4096, n = 0;
+  char *buf = ko_calloc(ctx, cap, 1);
+  while (buf) {
+    size_t got = fread(buf + n, 1, cap - n - 1, f);
+    n += got;
+    if (n < cap - 1) break;
+    if (ko_grow(ctx, (void **)&buf, cap, 2 * cap, 1)) { ko_free(buf); buf = NULL; break; }
+    cap *= 2;
+  }
+  int err = ferror(f);
+  fclose(f);
+  if (!buf) return ctx->status;
+  if (err) {
+    ko_free(buf);
+    return ko_fail_at(ctx, KO_ERR_IO, path, 0, 0, NULL, "read error");
+  }
+  buf[n] = '\0';
+  *out = buf;
+  if (len) *len = n;
+  return KO_OK;
+}
+
+/* A path named at node n, resolved against the file's directory; the file
+ * must exist (its bytes join the inputs hash). */
+static ko_status named_path(const ko_ynode *n, char *out, size_t size, ko_sha256 *h,
+                            ko_ctx *ctx) {
+  const char *name;
+  ko_status st = ko_yaml_string(n, &name, ctx);
+  if (st) return st;
+  char *p = ko_yaml_resolve_path(n->doc->dir, name, ctx);
+  if (!p) return ctx->status;
+  if (strlen(p) >= size) {
+    ko_free(p);
+    return ko_yaml_fail(ctx, n, "path too long");
+  }
+  snprintf(out, size, "%s", p);
+  ko_free(p);
+  char *text = NULL;
+  size_t len = 0;
+  ko_ctx sub;
+  ko_ctx_init(&sub);
+  if (read_text(out, &text, &len, &sub))
+    return ko_yaml_fail(ctx, n, "names '%s', which cannot be read: %s", out, sub.message);
+  ko_sha256_update(h, out, strlen(out) + 1);
+  ko_sha256_update(h, text, len + 1);
+  ko_free(text);
+  return KO_OK;
+}
+
+/* lower, upper, start (default: mid-range) and catalogue of blk, times
+ * scale; check_keys: blk holds nothing else. */
+static ko_status read_bound_block(const ko_ynode *blk, ko_design_var *v, double scale,
+                                  int check_keys, ko_ctx *ctx) {
+  static const char *const keys[] = {"lower", "upper", "start", "catalogue", NULL};
+  ko_status st;
+  if (check_keys && (st = ko_yaml_expect_map(blk, keys, ctx))) return st;
+  if ((st = ko_yaml_req_number(blk, "lower", scale, KO_Y_ANY, &v->lower, ctx))) return st;
+  if ((st = ko_yaml_req_number(blk, "upper", scale, KO_Y_ANY, &v->upper, ctx))) return st;
+  ko_ynode lo;
+  ko_yaml_get(blk, "lower", &lo);
+  if (!(v->lower < v->upper)) return ko_yaml_fail(ctx, &lo, "lower must be below upper");
+  v->start = 0.5 * (v->lower + v->upper);
+  ko_ynode sn;
+  if (ko_yaml_get(blk, "start", &sn)) {
+    if ((st = ko_yaml_number(&sn, scale, KO_Y_ANY, &v->start, ctx))) return st;
+    if (v->start < v->lower || v->start > v->upper)
+      return ko_yaml_fail(ctx, &sn, "start is outside [lower, upper]");
+  }
+  ko_ynode cat;
+  if (ko_yaml_get(blk, "catalogue", &cat)) {
+    if ((st = ko_yaml_expect_seq(&cat, ctx))) return st;
+    size_t n = ko_yaml_count(&cat);
+    if (!n) return ko_yaml_fail(ctx, &cat, "an empty catalogue");
+    v->catalogue = ko_calloc(ctx, n, sizeof *v->catalogue);
+    if (!v->catalogue) return ctx->status;
+    v->n_catalogue = n;
+    for (size_t i = 0; i < n; i++) {
+      ko_ynode it;
+      if ((st = ko_yaml_seq_at(&cat, i, &it, ctx))) return st;
+      if ((st = ko_yaml_number(&it, scale, KO_Y_POSITIVE, &v->catalogue[i], ctx))) return st;
+      if (i && !(v->catalogue[i] > v->catalogue[i - 1]))
+        return ko_yaml_fail(ctx, &it, "catalogue sizes must increase");
+      if (v->catalogue[i] < v->lower || v->catalogue[i] > v->upper)
+        return ko_yaml_fail(ctx, &it, "catalogue size outside [lower, upper]");
+    }
+  }
+  return KO_OK;
+}
+
+static ko_status read_variable(ko_problem *p, const ko_ynode *it, ko_ctx *ctx) {
+  static const char *const kart_keys[] = {"group", "od_mm", "t_mm", "regulation", NULL};
+  static const char *const an_keys[] = {"name", "lower", "upper", "start", "catalogue", NULL};
+  ko_status st;
+  if (p->model == KO_MODEL_ANALYTIC) {
+    if ((st = ko_yaml_expect_map(it, an_keys, ctx))) return st;
+    ko_design_var v = {0};
+    const char *name;
+    if ((st = ko_yaml_req_string(it, "name", &name, ctx))) return st;
+    snprintf(v.name, sizeof v.name, "%s", name);
+    v.kind = KO_VAR_ANALYTIC;
+    v.file_scale = 1;
+    pos_of(it, &v.where);
+    st = read_bound_block(it, &v, 1, 0, ctx);
+    if (!st) st = ko_problem_add_var(p, &v, ctx);
+    ko_free(v.catalogue);
+    return st;
+  }
+  if ((st = ko_yaml_expect_map(it, kart_keys, ctx))) return st;
+  const char *group;
+  if ((st = ko_yaml_req_string(it, "group", &group, ctx))) return st;
+  ko_ynode gnode;
+  ko_yaml_get(it, "group", &gnode);
+  ko_regulation reg = strstr(group, "axle") ? KO_REG_REAR_AXLE : KO_REG_FRAME_TUBE;
+  ko_ynode rn;
+  if (ko_yaml_get(it, "regulation", &rn)) {
+    static const char *const regs[] = {"none", "frame_tube", "rear_axle", NULL};
+    int idx;
+    if ((st = ko_yaml_choice(&rn, regs, &idx, ctx))) return st;
+    reg = (ko_regulation)idx;
+  }
+  int any = 0;
+  static const char *const props[] = {"od_mm", "t_mm"};
+  for (int k = 0; k < 2; k++) {
+    ko_ynode blk;
+    if (!ko_yaml_get(it, props[k], &blk)) continue;
+    any = 1;
+    ko_design_var v = {0};
+    snprintf(v.name, sizeof v.name, "%s.%s", group, props[k]);
+    snprintf(v.group, sizeof v.group, "%s", group);
+    v.kind = k == 0 ? KO_VAR_OD : KO_VAR_T;
+    v.regulation = reg;
+    v.file_scale = KO_MM;
+    pos_of(&gnode, &v.where);
+    st = read_bound_block(&blk, &v, KO_MM, 1, ctx);
+    if (!st && !(v.lower > 0)) st = ko_yaml_fail(ctx, &blk, "sizes must be positive");
+    if (!st) {
+      pos_of(&blk, &v.where);
+      st = ko_problem_add_var(p, &v, ctx);
+    }
+    ko_free(v.catalogue);
+    if (st) return st;
+  }
+  if (!any) return ko_yaml_fail(ctx, it, "a variable needs od_mm or t_mm (or both)");
+  return KO_OK;
+}
+
+static ko_status read_switch(ko_problem *p, const ko_ynode *it, ko_ctx *ctx) {
+  static const char *const keys[] = {"group", "values", NULL};
+  ko_status st;
+  if ((st = ko_yaml_expect_map(it, keys, ctx))) return st;
+  ko_presence_switch s = {0};
+  const char *group;
+  if ((st = ko_yaml_req_string(it, "group", &group, ctx))) return st;
+  snprintf(s.group, sizeof s.group, "%s", group);
+  ko_ynode g;
+  ko_yaml_get(it, "group", &g);
+  pos_of(&g, &s.where);
+  s.values[0] = 1;
+  s.values[1] = 0;
+  s.n_values = 2;
+  ko_ynode vals;
+  if (ko_yaml_get(it, "values", &vals)) {
+    if ((st = ko_yaml_expect_seq(&vals, ctx))) return st;
+    size_t n = ko_yaml_count(&vals);
+    if (n < 1 || n > 2) return ko_yaml_fail(ctx, &vals, "one or two values (true, false)");
+    s.n_values = n;
+    for (size_t i = 0; i < n; i++) {
+      ko_ynode v;
+      if ((st = ko_yaml_seq_at(&vals, i, &v, ctx))) return st;
+      if ((st = ko_yaml_bool(&v, &s.values[i], ctx))) return st;
+    }
+    if (n == 2 && s.values[0] == s.values[1])
+      return ko_yaml_fail(ctx, &vals, "the same value twice");
+  }
+  for (size_t j = 0; j < p->n_switches; j++)
+    if (!strcmp(p->switches[j].group, s.group))
+      return ko_yaml_fail(ctx, &g, "group '%s' is switched twice", s.group);
+  return ko_problem_add_switch(p, &s, ctx);
+}
+
+static ko_status read_objective(ko_problem *p, const ko_ynode *n, ko_ctx *ctx) {
+  const char *name;
+  ko_status st = ko_yaml_string(n, &name, ctx);
+  if (st) return st;
+  int k = ko_objective_from_name(name);
+  if (k < 0 || (k == KO_OBJ_ANALYTIC) != (p->model == KO_MODEL_ANALYTIC))
+    return ko_yaml_fail(ctx, n,
+                        "unknown objective '%s' (expected one of: corner_time, "
+                        "inner_rear_lift, peak_lateral_accel, frame_mass%s)",
+                        name, p->model == KO_MODEL_ANALYTIC ? "; analytic models: analytic" : "");
+  ko_objective_spec o = {0};
+  o.kind = (ko_objective_kind)k;
+  o.sense = ko_objective_sense(o.kind);
+  pos_of(n, &o.where);
+  return ko_problem_add_objective(p, &o, ctx);
+}
+
+static ko_status read_phases(const ko_ynode *n, ko_constraint_spec *c, ko_ctx *ctx) {
+  ko_status st;
+  if ((st = ko_yaml_expect_seq(n, ctx))) return st;
+  size_t cnt = ko_yaml_count(n);
+  if (!cnt || cnt > KO_CON_PHASES_MAX)
+    return ko_yaml_fail(ctx, n, "between 1 and %d phase names", KO_CON_PHASES_MAX);
+  for (size_t i = 0; i < cnt; i++) {
+    ko_ynode it;
+    const char *s;
+    if ((st = ko_yaml_seq_at(n, i, &it, ctx)) || (st = ko_yaml_string(&it, &s, ctx))) return st;
+    snprintf(c->phases[i], sizeof c->phases[i], "%s", s);
+  }
+  c->n_phases = cnt;
+  return KO_OK;
+}
+
+static ko_status read_constraint(ko_problem *p, const ko_ynode *it, ko_ctx *ctx) {
+  static const char *const types[] = {"frame_mass", "stress", "torsional_stiffness",
+                                      "wheels_down", "no_rollover", NULL};
+  static const char *const k_mass[] = {"type", "max_kg", NULL};
+  static const char *const k_stress[] = {"type", "load_case", "max_MPa", NULL};
+  static const char *const k_tors[] = {"type", "min_Nmm_per_deg", "max_Nmm_per_deg", NULL};
+  static const char *const k_wheels[] = {"type", "phases", NULL};
+  static const char *const k_roll[] = {"type", NULL};
+  static const char *const *keys[] = {k_mass, k_stress, k_tors, k_wheels, k_roll};
+  ko_status st;
+  if (!ko_yaml_is_map(it)) return ko_yaml_fail(ctx, it, "a constraint is a mapping with 'type'");
+  ko_ynode tn;
+  if ((st = ko_yaml_require(it, "type", &tn, ctx))) return st;
+  int t;
+  if ((st = ko_yaml_choice(&tn, types, &t, ctx))) return st;
+  if (p->model == KO_MODEL_ANALYTIC)
+    return ko_yaml_fail(ctx, &tn, "analytic models carry their own constraints");
+  if ((st = ko_yaml_expect_map(it, keys[t], ctx))) return st;
+  ko_constraint_spec c = {0};
+  c.kind = (ko_constraint_kind)t;
+  pos_of(it, &c.where);
+  switch (c.kind) {
+  case KO_CON_MASS_MAX:
+    st = ko_yaml_req_number(it, "max_kg", 1, KO_Y_POSITIVE, &c.limit, ctx);
+    break;
+  case KO_CON_STRESS_MAX: {
+    const char *lc;
+    if ((st = ko_yaml_req_string(it, "load_case", &lc, ctx))) break;
+    snprintf(c.load_case, sizeof c.load_case, "%s", lc);
+    st = ko_yaml_req_number(it, "max_MPa", KO_MPA, KO_Y_POSITIVE, &c.limit, ctx);
+    break;
+  }
+  case KO_CON_TORSION_RANGE: {
+    c.lower = 0;
+    c.upper = 0;
+    if ((st = ko_yaml_opt_number(it, "min_Nmm_per_deg", KO_NMM_PER_DEG, KO_Y_NONNEG, &c.lower,
+                                 ctx)))
+      break;
+    if ((st = ko_yaml_opt_number(it, "max_Nmm_per_deg", KO_NMM_PER_DEG, KO_Y_NONNEG, &c.upper,
+                                 ctx)))
+      break;
+    if (c.lower <= 0 && c.upper <= 0)
+      st = ko_yaml_fail(ctx, it, "give min_Nmm_per_deg, max_Nmm_per_deg or both");
+    else if (c.upper > 0 && c.lower >= c.upper)
+      st = ko_yaml_fail(ctx, it, "min_Nmm_per_deg must be below max_Nmm_per_deg");
+    break;
+  }
+  case KO_CON_WHEELS_DOWN: {
+    ko_ynode ph;
+    if ((st = ko_yaml_require(it, "phases", &ph, ctx))) break;
+    st = read_phases(&ph, &c, ctx);
+    break;
+  }
+  case KO_CON_NO_ROLLOVER:
+  case KO_CON_ANALYTIC:
+    break;
+  }
+  if (st) return st;
+  return ko_problem_add_constraint(p, &c, ctx);
+}
+
+static ko_status read_algorithm(ko_problem *p, const ko_ynode *n, ko_ctx *ctx) {
+  static const char *const keys[] = {"name", "local", "maxeval", "maxtime_s", "xtol_rel",
+                                     "ftol_rel", "population", "seed", NULL};
+  static const char *const names =
+      "LN_COBYLA, LN_BOBYQA, LN_SBPLX, LN_NELDERMEAD, GN_ISRES, GN_DIRECT_L, GN_CRS2_LM, "
+      "GN_ESCH, AUGLAG, G_MLSL_LDS";
+  ko_status st;
+  if ((st = ko_yaml_expect_map(n, keys, ctx))) return st;
+  pos_of(n, &p->alg_where);
+  ko_ynode nn;
+  if ((st = ko_yaml_require(n, "name", &nn, ctx))) return st;
+  const char *s;
+  if ((st = ko_yaml_string(&nn, &s, ctx))) return st;
+  int a = ko_opt_algorithm_from_name(s);
+  if (a < 0) return ko_yaml_fail(ctx, &nn, "unknown algorithm '%s' (expected one of: %s)", s, names);
+  p->alg.algorithm = a;
+  ko_ynode ln;
+  if (ko_yaml_get(n, "local", &ln)) {
+    if ((st = ko_yaml_string(&ln, &s, ctx))) return st;
+    int l = ko_opt_algorithm_from_name(s);
+    if (l < 0 || ko_opt_algorithm_needs_local(l) || s[0] != 'L')
+      return ko_yaml_fail(ctx, &ln, "'%s' is not a local derivative-free algorithm "
+                          "(LN_COBYLA, LN_BOBYQA, LN_SBPLX, LN_NELDERMEAD)", s);
+    if (!ko_opt_algorithm_needs_local(a))
+      return ko_yaml_fail(ctx, &ln, "only AUGLAG and G_MLSL_LDS take a local algorithm");
+    p->alg.local_algorithm = l;
+  } else if (ko_opt_algorithm_needs_local(a)) {
+    return ko_yaml_fail(ctx, &nn, "%s needs a local algorithm ('local: LN_COBYLA')",
+                        ko_opt_algorithm_name(a));
+  }
+  ko_ynode v;
+  long l;
+  if (ko_yaml_get(n, "maxeval", &v)) {
+    if ((st = ko_yaml_integer(&v, 1, 100000000, &l, ctx))) return st;
+    p->alg.maxeval = l;
+  }
+  if (ko_yaml_get(n, "population", &v)) {
+    if ((st = ko_yaml_integer(&v, 0, 1000000, &l, ctx))) return st;
+    p->alg.population = l;
+  }
+  if (ko_yaml_get(n, "seed", &v)) {
+    if ((st = ko_yaml_integer(&v, 0, 2147483647L, &l, ctx))) return st;
+    p->alg.seed = (unsigned long)l;
+  }
+  if ((st = ko_yaml_opt_number(n, "maxtime_s", 1, KO_Y_NONNEG, &p->alg.maxtime_s, ctx)) ||
+      (st = ko_yaml_opt_number(n, "xtol_rel", 1, KO_Y_NONNEG, &p->alg.xtol_rel, ctx)) ||
+      (st = ko_yaml_opt_number(n, "ftol_rel", 1, KO_Y_NONNEG, &p->alg.ftol_rel, ctx)))
+    return st;
+  return KO_OK;
+}
+
+static ko_status read_root(ko_problem *p, const ko_ynode *root, ko_sha256 *h, ko_ctx *ctx) {
+  static const char *const keys[] = {
+      "name", "model", "function", "delay_ms", "fail_above", "frame", "vehicle", "maneuver",
+      "maneuvers", "regulations", "variables", "switches", "objective", "constraints",
+      "algorithm", "failure_penalty", "constraint_tol", NULL};
+  ko_status st;
+  if ((st = ko_yaml_expect_map(root, keys, ctx))) return st;
+  ko_ynode n;
+  const char *s;
+  if (ko_yaml_get(root, "name", &n)) {
+    if ((st = ko_yaml_string(&n, &s, ctx))) return st;
+    snprintf(p->name, sizeof p->name, "%s", s);
+  }
+  if (ko_yaml_get(root, "model", &n)) {
+    static const char *const models[] = {"kart", "analytic", NULL};
+    int m;
+    if ((st = ko_yaml_choice(&n, models, &m, ctx))) return st;
+    p->model = (ko_model_kind)m;
+  }
+  if (p->model == KO_MODEL_ANALYTIC) {
+    if ((st = ko_yaml_require(root, "function", &n, ctx))) return st;
+    static const char *const fns[] = {"nlopt_tutorial", "rosenbrock", "sphere", NULL};
+    int f;
+    if ((st = ko_yaml_choice(&n, fns, &f, ctx))) return st;
+    snprintf(p->function, sizeof p->function, "%s", fns[f]);
+    double ms = 0;
+    if ((st = ko_yaml_opt_number(root, "delay_ms", 1e-3, KO_Y_NONNEG, &ms, ctx))) return st;
+    p->delay_s = ms;
+    if ((st = ko_yaml_opt_number(root, "fail_above", 1, KO_Y_ANY, &p->fail_above, ctx))) return st;
+    static const char *const kart_only[] = {"frame", "vehicle", "maneuver", "maneuvers",
+                                            "switches", "constraints", NULL};
+    for (size_t i = 0; kart_only[i]; i++)
+      if (ko_yaml_get(root, kart_only[i], &n))
+        return ko_yaml_fail(ctx, &n, "'%s' is for kart models", kart_only[i]);
+  } else {
+    static const char *const an_only[] = {"function", "delay_ms", "fail_above", NULL};
+    for (size_t i = 0; an_only[i]; i++)
+      if (ko_yaml_get(root, an_only[i], &n))
+        return ko_yaml_fail(ctx, &n, "'%s' is for analytic models", an_only[i]);
+    if ((st = ko_yaml_require(root, "frame", &n, ctx))) return st;
+    if ((st = named_path(&n, p->frame_path, sizeof p->frame_path, h, ctx))) return st;
+    if (ko_yaml_get(root, "vehicle", &n) &&
+        (st = named_path(&n, p->vehicle_path, sizeof p->vehicle_path, h, ctx)))
+      return st;
+    ko_ynode m1, ms;
+    int has1 = ko_yaml_get(root, "maneuver", &m1), hasn = ko_yaml_get(root, "maneuvers", &ms);
+    if (has1 && hasn) return ko_yaml_fail(ctx, &ms, "give 'maneuver' or 'maneuvers', not both");
+    if (has1) {
+      if ((st = named_path(&m1, p->maneuver_paths[0], sizeof p->maneuver_paths[0], h, ctx)))
+        return st;
+      p->n_maneuvers = 1;
+    } else if (hasn) {
+      if ((st = ko_yaml_expect_seq(&ms, ctx))) return st;
+      size_t cnt = ko_yaml_count(&ms);
+      if (!cnt || cnt > 4) return ko_yaml_fail(ctx, &ms, "between 1 and 4 maneuvers");
+      for (size_t i = 0; i < cnt; i++) {
+        ko_ynode it;
+        if ((st = ko_yaml_seq_at(&ms, i, &it, ctx))) return st;
+        if ((st = named_path(&it, p->maneuver_paths[i], sizeof p->maneuver_paths[i], h, ctx)))
+          return st;
+      }
+      p->n_maneuvers = cnt;
+    }
+    if ((st = ko_yaml_opt_bool(root, "regulations", &p->regulations, ctx))) return st;
+  }
+  /* variables */
+  if ((st = ko_yaml_require(root, "variables", &n, ctx))) return st;
+  if ((st = ko_yaml_expect_seq(&n, ctx))) return st;
+  if (!ko_yaml_count(&n)) return ko_yaml_fail(ctx, &n, "no design variables");
+  for (size_t i = 0; i < ko_yaml_count(&n); i++) {
+    ko_ynode it;
+    if ((st = ko_yaml_seq_at(&n, i, &it, ctx)) || (st = read_variable(p, &it, ctx))) return st;
+  }
+  for (size_t i = 0; i < p->n_vars; i++)
+    for (size_t j = 0; j < i; j++)
+      if (!strcmp(p->vars[i].name, p->vars[j].name))
+        return ko_src_fail(ctx, &p->vars[i].where, "variable '%s' is given twice",
+                           p->vars[i].name);
+  if (ko_yaml_get(root, "switches", &n)) {
+    if ((st = ko_yaml_expect_seq(&n, ctx))) return st;
+    for (size_t i = 0; i < ko_yaml_count(&n); i++) {
+      ko_ynode it;
+      if ((st = ko_yaml_seq_at(&n, i, &it, ctx)) || (st = read_switch(p, &it, ctx))) return st;
+    }
+  }
+  /* objective: a name or a list of names (the first drives a single run) */
+  if (ko_yaml_get(root, "objective", &n)) {
+    if (ko_yaml_is_seq(&n)) {
+      if (!ko_yaml_count(&n)) return ko_yaml_fail(ctx, &n, "no objective");
+      for (size_t i = 0; i < ko_yaml_count(&n); i++) {
+        ko_ynode it;
+        if ((st = ko_yaml_seq_at(&n, i, &it, ctx)) || (st = read_objective(p, &it, ctx)))
+          return st;
+      }
+    } else if ((st = read_objective(p, &n, ctx))) {
+      return st;
+    }
+  } else if (p->model == KO_MODEL_ANALYTIC) {
+    ko_objective_spec o = {0};
+    o.kind = KO_OBJ_ANALYTIC;
+    o.sense = 1;
+    pos_of(root, &o.where);
+    if ((st = ko_problem_add_objective(p, &o, ctx))) return st;
+  } else {
+    return ko_yaml_fail(ctx, root, "missing key 'objective'");
+  }
+  if (ko_yaml_get(root, "constraints", &n)) {
+    if ((st = ko_yaml_expect_seq(&n, ctx))) return st;
+    for (size_t i = 0; i < ko_yaml_count(&n); i++) {
+      ko_ynode it;
+      if ((st = ko_yaml_seq_at(&n, i, &it, ctx)) || (st = read_constraint(p, &it, ctx)))
+        return st;
+    }
+  }
+  if ((st = ko_yaml_require(root, "algorithm", &n, ctx))) return st;
+  if ((st = read_algorithm(p, &n, ctx))) return st;
+  if ((st = ko_yaml_opt_number(root, "failure_penalty", 1, KO_Y_ANY, &p->failure_penalty, ctx)) ||
+      (st = ko_yaml_opt_number(root, "constraint_tol", 1, KO_Y_NONNEG, &p->constraint_tol, ctx)))
+    return st;
+  return ko_problem_check_regulations(p, ctx);
+}
+
+ko_status ko_io_read_problem(const char *path, struct ko_problem **out, ko_ctx *ctx) {
+  *out = NULL;
+  ko_problem *p = NULL;
+  ko_yaml_doc *doc = NULL;
+  size_t len = 0;
+  ko_status st = ko_problem_create(&p, ctx);
+  if (st) return st;
+  snprintf(p->path, sizeof p->path, "%s", path);
+  if ((st = read_text(path, &p->text, &len, ctx))) goto fail;
+  if ((st = ko_yaml_load_string(path, p->text, &doc, ctx))) goto fail;
+  ko_sha256 h;
+  ko_sha256_init(&h);
+  ko_sha256_update(&h, p->text, len + 1);
+  ko_ynode root;
+  if ((st = ko_yaml_root(doc, &root, ctx))) goto fail;
+  if ((st = read_root(p, &root, &h, ctx))) goto fail;
+  ko_sha256_final(&h, p->inputs_hash);
+  if (!p->name[0]) {
+    const char *b = strrchr(path, '/');
+    snprintf(p->name, sizeof p->name, "%s", b ? b + 1 : path);
+    char *dot = strrchr(p->name, '.');
+    if (dot) *dot = '\0';
+  }
+  ko_yaml_doc_destroy(&doc);
+  *out = p;
+  return KO_OK;
+fail:
+  ko_yaml_doc_destroy(&doc);
+  ko_problem_destroy(&p);
+  return st;
+}
+
+/* Writes the design x of sub-problem sub as a frame file that extends the
+ * problem's base frame with group overrides (docs/frame-format.md
+ * `overrides`), sizes in mm with 17 significant digits so the file
+ * reproduces the design bit for bit.  Analytic problems get the variable
+ * values as a plain mapping. */
+ko_status ko_io_write_design(const char *path, const struct ko_problem *p, size_t sub,
+                             const double *x, const char *comment, ko_ctx *ctx) {
+  FILE *f = fopen(path, "w");
+  if (!f) return ko_fail_at(ctx, KO_ERR_IO, path, 0, 0, NULL, "cannot write: %s", strerror(errno));
+  fprintf(f, "# %s\n", comment ? comment : "design written by kartopt optimize");
+  fprintf(f, "# problem: %s (inputs sha256 %s)\n", p->path, p->inputs_hash);
+  if (p->model == KO_MODEL_ANALYTIC) {
+    fprintf(f, "function: %s\nx:\n", p->function);
+    for (size_t i = 0; i < p->n_vars; i++) fprintf(f, "  %s: %.17g\n", p->vars[i].name, x[i]);
+  } else {
+    char *base = realpath(p->frame_path, NULL);
+    fprintf(f, "name: %s-best\nextend: \"%s\"\noverrides:\n  groups:\n", p->name,
+            base ? base : p->frame_path);
+    free(base);
+    /* one entry per group: its varied sizes and its switched presence */
+    for (size_t i = 0; i < p->n_vars; i++) {
+      const ko_design_var *v = &p->vars[i];
+      int first = 1;
+      for (size_t j = 0; j < i; j++)
+        if (!strcmp(p->vars[j].group, v->group)) first = 0;
+      if (!first) continue;
+      fprintf(f, "    %s: {", v->group);
+      int n = 0;
+      for (size_t j = i; j < p->n_vars; j++) {
+        if (strcmp(p->vars[j].group, v->group)) continue;
+        fprintf(f, "%s%s: %.17g", n++ ? ", " : "", p->vars[j].kind == KO_VAR_OD ? "od_mm" : "t_mm",
+                x[j] / KO_MM);
+      }
+      for (size_t j = 0; j < p->n_switches; j++)
+        if (!strcmp(p->switches[j].group, v->group))
+          fprintf(f, ", present: %s", ko_problem_sub_presence(p, sub, j) ? "true" : "false");
+      fprintf(f, "}\n");
+    }
+    for (size_t j = 0; j < p->n_switches; j++) {
+      int varied = 0;
+      for (size_t i = 0; i < p->n_vars; i++)
+        if (!strcmp(p->vars[i].group, p->switches[j].group)) varied = 1;
+      if (!varied)
+        fprintf(f, "    %s: {present: %s}\n", p->switches[j].group,
+                ko_problem_sub_presence(p, sub, j) ? "true" : "false");
+    }
+  }
+  int bad = ferror(f);
+  if (fclose(f) != 0 || bad)
+    return ko_fail_at(ctx, KO_ERR_IO, path, 0, 0, NULL, "write error");
+  return KO_OK;
+}
