@@ -671,7 +671,7 @@ static ko_status parse_tube(reader *r, const ko_ynode *n, size_t index) {
     return ko_yaml_fail(ctx, &vr, "bend_radius_mm belongs to a tube with a 'path'");
   t->first_piece = r->n_pieces;
   if (has_from || has_to) {
-    int a, b;
+    int a = -1, b = -1;
     if (!has_from || !has_to)
       return ko_yaml_fail(ctx, n, "a straight tube needs both 'from' and 'to'");
     if ((st = point_ref(r, &vf, &a)) || (st = point_ref(r, &vt, &b))) return st;
@@ -883,7 +883,7 @@ static ko_status point_node(reader *r, int q, int *out) {
 }
 
 static ko_status point_ref_node(reader *r, const ko_ynode *n, int *node) {
-  int q;
+  int q = -1;
   ko_status st = point_ref(r, n, &q);
   return st ? st : point_node(r, q, node);
 }
