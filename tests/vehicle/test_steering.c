@@ -39,7 +39,7 @@ static void test_fourbar(void) {
         double c = cos(th), sn = sin(th);
         double C[2] = {A[0] + c * (C0[0] - A[0]) - sn * (C0[1] - A[1]),
                        A[1] + sn * (C0[0] - A[0]) + c * (C0[1] - A[1])};
-        double Dn[2];
+        double Dn[2] = {D[0], D[1]};
         KO_CHECK(circles(B, rb, C, L, D, Dn) == 0);
         memcpy(D, Dn, sizeof D);
         if (step % 25) continue;
