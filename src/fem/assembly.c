@@ -39,7 +39,7 @@ struct ko_fem {
   int *node_active;  /* [n_nodes] */
   blk *blocks;
   size_t n_blocks;
-  int mass, lumped, bare;
+  int mass, lumped, bare; /* bare: also leave out links with body set */
   size_t n_elements, n_masses;
   cholmod_common cm;
   int cm_started;
@@ -171,7 +171,7 @@ static ko_status build_row(const ko_frame *f, const ko_fem *fem, rowbuf *rb, siz
 
 /* Node activity: touched by a present element, or the independent node of a
  * link with an active dependent (to a fixed point, for chains of links). */
-static void compute_activity(const ko_frame *f, int *active, int only_present) {
+static void compute_activity(const ko_frame *f, int *active, int only_present, int bare) {
   memset(active, 0, f->n_nodes * sizeof *active);
   for (size_t e = 0; e < f->n_elements; e++) {
     const ko_element *el = &f->elements[e];
@@ -182,7 +182,7 @@ static void compute_activity(const ko_frame *f, int *active, int only_present) {
     changed = 0;
     for (size_t l = 0; l < f->n_links; l++) {
       const ko_rigid_link *lk = &f->links[l];
-      if (active[lk->independent]) continue;
+      if (active[lk->independent] || (bare && lk->body)) continue;
       for (size_t j = 0; j < lk->n_dependent; j++)
         if (active[lk->dependent[j]]) {
           active[lk->independent] = 1;
@@ -319,6 +319,7 @@ ko_status ko_fem_create(const ko_frame *f, const ko_fem_options *opt, ko_fem **o
   /* dependent DOFs */
   for (size_t l = 0; l < f->n_links; l++) {
     const ko_rigid_link *lk = &f->links[l];
+    if (o.bare && lk->body) continue; /* the bare frame: no mass-body spider */
     for (size_t j = 0; j < lk->n_dependent; j++)
       for (int k = 0; k < 6; k++) {
         if (!(lk->dofs & (1u << k))) continue;
@@ -375,7 +376,7 @@ ko_status ko_fem_create(const ko_frame *f, const ko_fem_options *opt, ko_fem **o
 
   /* numbering: independent, unfixed DOFs of nodes any element (present or
    * not) can reach; presence is applied per assembly (placeholders). */
-  compute_activity(f, numbered, 0);
+  compute_activity(f, numbered, 0, fem->bare);
   fem->n_free = 0;
   for (size_t i = 0; i < nf; i++) {
     fem->red_of[i] = -1;
@@ -528,7 +529,7 @@ ko_status ko_fem_assemble(ko_fem *fem, const ko_frame *f, ko_ctx *ctx) {
                    "workspace was built for (%zu nodes, %zu elements)",
                    f->n_nodes, f->n_elements, fem->n_nodes, fem->n_elements);
   fem->factored = 0;
-  compute_activity(f, fem->node_active, 1);
+  compute_activity(f, fem->node_active, 1, fem->bare);
   for (size_t i = 0; i < fem->n_free; i++)
     fem->red_active[i] = fem->node_active[fem->full_of[i] / 6];
   double *kx = fem->K->x, *mx = fem->M ? fem->M->x : NULL;

@@ -50,7 +50,7 @@ ko_status ko_static_solve(const ko_frame *f, const ko_load_case *lc, ko_static_r
     }
     for (int d = 0; d < 3; d++) r->load_sum_N[d] += ld->f[d];
   }
-  ko_fem_options opt = {.supports = lc->supports, .n_supports = lc->n_supports};
+  ko_fem_options opt = {.supports = lc->supports, .n_supports = lc->n_supports, .bare = lc->bare};
   st = ko_fem_create(f, &opt, &fem, ctx);
   if (!st) st = ko_fem_assemble(fem, f, ctx);
   if (!st) st = ko_fem_factor(fem, ctx);

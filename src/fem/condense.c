@@ -1,0 +1,154 @@
+/* Hub compliance by static condensation (DESIGN.md 3.3, docs/fem.md 6):
+ * body node clamped, unit vertical forces at the four hub centres, one
+ * factorisation and one four-column solve; C (4x4, m/N) symmetrised and
+ * checked SPD, K = C^-1, wheel rates, twist and torsional stiffness.  The
+ * condenser keeps the FEM workspace (pattern, symbolic analysis) so a new
+ * candidate costs one numeric assembly, factorisation and solve. */
+#include "fem/fem.h"
+
+#include <lapacke.h>
+#include <math.h>
+#include <string.h>
+
+struct ko_condenser {
+  ko_fem *fem;
+  size_t n;          /* reduced DOFs */
+  double *B;         /* n x 4: column i = T^T e_z(hub i), the unit hub loads */
+  double *X;         /* n x 4: the solves */
+  double *fz;        /* 6 n_nodes scratch */
+  double y_front[2]; /* hub y about the front centre line (m), FL and FR */
+  double seconds;
+};
+
+static const char *const hub_name[KO_NWHEELS] = {"FL", "FR", "RL", "RR"};
+
+void ko_condenser_destroy(ko_condenser **pc) {
+  if (!pc || !*pc) return;
+  ko_fem_destroy(&(*pc)->fem);
+  ko_free((*pc)->B);
+  ko_free((*pc)->X);
+  ko_free((*pc)->fz);
+  ko_free(*pc);
+  *pc = NULL;
+}
+
+double ko_condenser_seconds(const ko_condenser *c) { return c->seconds; }
+size_t ko_condenser_n_free(const ko_condenser *c) { return c->n; }
+
+ko_status ko_condenser_create(const ko_frame *f, ko_condenser **out, ko_ctx *ctx) {
+  *out = NULL;
+  if (f->body_node < 0 || (size_t)f->body_node >= f->n_nodes)
+    return ko_fail(ctx, KO_ERR_INPUT,
+                   "the frame has no mass body node: the hub compliance is defined with the "
+                   "body clamped (DESIGN.md 3.3)");
+  for (int w = 0; w < KO_NWHEELS; w++)
+    if (f->hub[w] < 0 || (size_t)f->hub[w] >= f->n_nodes)
+      return ko_fail(ctx, KO_ERR_INPUT, "the frame has no %s hub centre", hub_name[w]);
+  ko_condenser *c = ko_calloc(ctx, 1, sizeof *c);
+  if (!c) return KO_ERR_NOMEM;
+  ko_status st;
+  ko_support clamp = {.node = f->body_node, .dofs = KO_DOF_ALL};
+  ko_fem_options opt = {.supports = &clamp, .n_supports = 1};
+  st = ko_fem_create(f, &opt, &c->fem, ctx);
+  if (st) goto fail;
+  c->n = ko_fem_n_free(c->fem);
+  c->B = ko_calloc(ctx, 4 * c->n, sizeof(double));
+  c->X = ko_calloc(ctx, 4 * c->n, sizeof(double));
+  c->fz = ko_calloc(ctx, 6 * f->n_nodes, sizeof(double));
+  if (!c->B || !c->X || !c->fz) { st = KO_ERR_NOMEM; goto fail; }
+  double ymid = 0.5 * (f->xyz[f->hub[KO_FL]][1] + f->xyz[f->hub[KO_FR]][1]);
+  c->y_front[0] = f->xyz[f->hub[KO_FL]][1] - ymid;
+  c->y_front[1] = f->xyz[f->hub[KO_FR]][1] - ymid;
+  *out = c;
+  return KO_OK;
+fail:
+  ko_condenser_destroy(&c);
+  return st;
+}
+
+ko_status ko_condenser_run(ko_condenser *c, const ko_frame *f, ko_hub_compliance *out,
+                           ko_ctx *ctx) {
+  double t0 = ko_seconds();
+  memset(out, 0, sizeof *out);
+  ko_status st = ko_fem_assemble(c->fem, f, ctx);
+  if (st) return st;
+  /* unit hub loads (after the assembly: it decides which nodes are reached) */
+  for (int w = 0; w < KO_NWHEELS; w++) {
+    size_t iz = 6 * (size_t)f->hub[w] + 2;
+    c->fz[iz] = 1.0;
+    ko_fem_restrict(c->fem, c->fz, c->B + (size_t)w * c->n);
+    c->fz[iz] = 0.0;
+    double nrm = 0;
+    for (size_t i = 0; i < c->n; i++) nrm += fabs(c->B[(size_t)w * c->n + i]);
+    if (!(nrm > 0))
+      return ko_fail(ctx, KO_ERR_INPUT,
+                     "hub %s (node %d) cannot move vertically with the body node clamped: it "
+                     "is the body node, tied to it, or not connected to the frame",
+                     hub_name[w], f->hub[w]);
+  }
+  st = ko_fem_factor(c->fem, ctx);
+  if (!st) st = ko_fem_solve_reduced(c->fem, 4, c->B, c->X, ctx);
+  if (st) return st;
+  /* C_ij = u_z(hub i) under unit F_z at hub j = B_i^T X_j, then symmetrised. */
+  double C[4][4], asym = 0, cmax = 0;
+  for (int i = 0; i < 4; i++)
+    for (int j = 0; j < 4; j++) {
+      double s = 0;
+      const double *bi = c->B + (size_t)i * c->n, *xj = c->X + (size_t)j * c->n;
+      for (size_t k = 0; k < c->n; k++) s += bi[k] * xj[k];
+      C[i][j] = s;
+    }
+  for (int i = 0; i < 4; i++)
+    for (int j = 0; j < 4; j++) {
+      asym = fmax(asym, fabs(C[i][j] - C[j][i]));
+      cmax = fmax(cmax, fabs(C[i][j]));
+    }
+  if (!(asym <= 1e-8 * cmax))
+    return ko_fail(ctx, KO_ERR_NUMERIC, "hub compliance is not symmetric (%.3g of %.3g)", asym,
+                   cmax);
+  double A[16];
+  for (int i = 0; i < 4; i++)
+    for (int j = 0; j < 4; j++) {
+      double v = 0.5 * (C[i][j] + C[j][i]);
+      out->C_m_per_N[i][j] = v;
+      A[4 * i + j] = v;
+    }
+  lapack_int info = LAPACKE_dpotrf(LAPACK_ROW_MAJOR, 'U', 4, A, 4);
+  if (info > 0)
+    return ko_fail(ctx, KO_ERR_NOT_SPD,
+                   "hub compliance is not positive definite (leading minor %d, hub %s): the "
+                   "hubs are not independent with the body clamped",
+                   (int)info, hub_name[info - 1]);
+  if (info < 0) return ko_fail(ctx, KO_ERR_INTERNAL, "LAPACKE_dpotrf argument %d", (int)-info);
+  info = LAPACKE_dpotri(LAPACK_ROW_MAJOR, 'U', 4, A, 4);
+  if (info != 0) return ko_fail(ctx, KO_ERR_NOT_SPD, "hub compliance could not be inverted");
+  for (int i = 0; i < 4; i++)
+    for (int j = 0; j < 4; j++) out->K_N_per_m[i][j] = i <= j ? A[4 * i + j] : A[4 * j + i];
+  for (int i = 0; i < 4; i++) out->wheel_rate_N_per_m[i] = out->K_N_per_m[i][i];
+  /* Twist (warp): forces F p, p = (+1, -1, -1, +1); warp p^T u = F p^T C p. */
+  static const double p[4] = {1, -1, -1, 1};
+  double pcp = 0;
+  for (int i = 0; i < 4; i++)
+    for (int j = 0; j < 4; j++) pcp += p[i] * out->C_m_per_N[i][j] * p[j];
+  out->twist_stiffness_N_per_m = 1.0 / pcp;
+  /* Bench-test convention: the front hubs rolled by dq about the front
+   * centre line (u = y dq) with the rear hubs held: M_T = y^T K_ff y dq. */
+  double kt = 0;
+  for (int i = 0; i < 2; i++)
+    for (int j = 0; j < 2; j++) kt += c->y_front[i] * out->K_N_per_m[i][j] * c->y_front[j];
+  out->torsional_stiffness_Nmm_per_deg = kt / KO_MM * KO_DEG;
+  for (int i = 0; i < 4; i++)
+    for (int j = 0; j < 4; j++)
+      if (!isfinite(out->C_m_per_N[i][j]) || !isfinite(out->K_N_per_m[i][j]))
+        return ko_fail(ctx, KO_ERR_NUMERIC, "non-finite hub compliance");
+  c->seconds = ko_seconds() - t0;
+  return KO_OK;
+}
+
+ko_status ko_fem_condense(const ko_frame *f, ko_hub_compliance *out, ko_ctx *ctx) {
+  ko_condenser *c = NULL;
+  ko_status st = ko_condenser_create(f, &c, ctx);
+  if (!st) st = ko_condenser_run(c, f, out, ctx);
+  ko_condenser_destroy(&c);
+  return st;
+}

@@ -1,0 +1,228 @@
+/* Hub compliance by static condensation: a torsion tube with rigid
+ * outriggers against its closed-form 4x4, K C = I, condensed = full model
+ * for random hub loads, refactorised = from scratch, on the closed-form frame
+ * and on the reader's small test frame; errors. */
+#include <math.h>
+#include <string.h>
+
+#include "fem/fem.h"
+#include "io/io.h"
+#include "test_util.h"
+
+static const double E = 206e9, G = 206e9 / 2.6;
+
+/* Tube along x from the rear end (x = -Lr) through the body node (x = 0) to
+ * the front end (x = Lf); hubs on rigid outriggers at (Lf, +-wf/2, 0) and
+ * (-Lr, +-wr/2, 0).  With the body node clamped each half is a cantilever:
+ *   C_ij = L^3/(3EI) + L/(G As) + y_i y_j L/(G J)  (same end), 0 across. */
+static ko_frame *outrigger_frame(double Lf, double Lr, double wf, double wr, int n,
+                                 ko_ctx *ctx) {
+  ko_frame *f = NULL;
+  if (ko_frame_create(&f, ctx)) return NULL;
+  ko_material m = {.E_Pa = E, .G_Pa = G, .rho_kg_per_m3 = 7850, .yield_Pa = 700e6};
+  snprintf(m.name, sizeof m.name, "steel");
+  ko_group g = {.section = {.kind = KO_SECTION_TUBE, .od_m = 0.045, .t_m = 0.003}, .present = 1};
+  snprintf(g.name, sizeof g.name, "spine");
+  ko_frame_add_material(f, &m, NULL, ctx);
+  ko_frame_add_group(f, &g, NULL, ctx);
+  for (int i = 0; i <= 2 * n; i++) {
+    double x = i <= n ? -Lr + Lr * i / n : Lf * (i - n) / n;
+    ko_frame_add_node(f, (double[3]){x, 0, 0}, NULL, ctx);
+  }
+  for (int i = 0; i < 2 * n; i++) {
+    ko_element e = {.n1 = i, .n2 = i + 1, .group = 0, .ref = {0, 1, 0}};
+    ko_frame_add_element(f, &e, NULL, ctx);
+  }
+  f->body_node = n;
+  int h[4];
+  double hx[4][2] = {{Lf, wf / 2}, {Lf, -wf / 2}, {-Lr, wr / 2}, {-Lr, -wr / 2}};
+  for (int w = 0; w < 4; w++) {
+    ko_frame_add_node(f, (double[3]){hx[w][0], hx[w][1], 0}, &h[w], ctx);
+    f->hub[w] = h[w];
+  }
+  int front[2] = {h[0], h[1]}, rear[2] = {h[2], h[3]};
+  ko_rigid_link lf = {.independent = 2 * n, .dependent = front, .n_dependent = 2, .dofs = KO_DOF_ALL};
+  ko_rigid_link lr = {.independent = 0, .dependent = rear, .n_dependent = 2, .dofs = KO_DOF_ALL};
+  snprintf(lf.name, sizeof lf.name, "front_axle");
+  snprintf(lr.name, sizeof lr.name, "rear_axle");
+  ko_frame_add_link(f, &lf, NULL, ctx);
+  ko_frame_add_link(f, &lr, NULL, ctx);
+  ko_frame_add_point(f, "hub_fl", h[0], ctx);
+  ko_frame_add_point(f, "body", n, ctx);
+  return f;
+}
+
+static void check_k_times_c(const ko_hub_compliance *hc) {
+  for (int i = 0; i < 4; i++)
+    for (int j = 0; j < 4; j++) {
+      double s = 0;
+      for (int k = 0; k < 4; k++) s += hc->K_N_per_m[i][k] * hc->C_m_per_N[k][j];
+      KO_CHECK_CLOSE(s, i == j ? 1.0 : 0.0, 0, 1e-10);
+      KO_CHECK(hc->C_m_per_N[i][j] == hc->C_m_per_N[j][i]);
+    }
+}
+
+static void test_closed_form(void) {
+  ko_ctx ctx;
+  ko_ctx_init(&ctx);
+  const double Lf = 0.6, Lr = 0.45, wf = 0.96, wr = 1.16;
+  ko_frame *f = outrigger_frame(Lf, Lr, wf, wr, 6, &ctx);
+  KO_CHECK(f != NULL);
+  ko_hub_compliance hc;
+  KO_CHECK_OK(ko_fem_condense(f, &hc, &ctx), &ctx);
+  ko_section_props p;
+  ko_section_props_compute(&f->groups[0].section, &p, &ctx);
+  double y[4] = {wf / 2, -wf / 2, wr / 2, -wr / 2}, L[4] = {Lf, Lf, Lr, Lr};
+  for (int i = 0; i < 4; i++)
+    for (int j = 0; j < 4; j++) {
+      double want = 0;
+      if ((i < 2) == (j < 2))
+        want = L[i] * L[i] * L[i] / (3 * E * p.Iy_m4) + L[i] / (G * p.Asz_m2) +
+               y[i] * y[j] * L[i] / (G * p.J_m4);
+      KO_CHECK_CLOSE(hc.C_m_per_N[i][j], want, 1e-9, 1e-15);
+    }
+  check_k_times_c(&hc);
+  /* torsional stiffness (front rolled, rear held): y^T C_f^-1 y = G J / Lf */
+  KO_CHECK_CLOSE(hc.torsional_stiffness_Nmm_per_deg, G * p.J_m4 / Lf / KO_MM * KO_DEG, 1e-9, 0);
+  /* twist: 1/(p^T C p) = G J / (Lf wf^2 + Lr wr^2) */
+  KO_CHECK_CLOSE(hc.twist_stiffness_N_per_m, G * p.J_m4 / (Lf * wf * wf + Lr * wr * wr), 1e-9, 0);
+  for (int i = 0; i < 4; i++) KO_CHECK_CLOSE(hc.wheel_rate_N_per_m[i], hc.K_N_per_m[i][i], 0, 0);
+  ko_frame_destroy(&f);
+}
+
+/* Condensed C F equals the full model's hub displacements under the same
+ * hub loads (body clamped), for random load combinations. */
+static void check_full_model(const ko_frame *f0, const ko_hub_compliance *hc) {
+  ko_ctx ctx;
+  ko_ctx_init(&ctx);
+  ko_frame *f = NULL;
+  KO_CHECK_OK(ko_frame_copy(f0, &f, &ctx), &ctx);
+  if (!f) return;
+  unsigned seed = 12345u;
+  for (int trial = 0; trial < 4; trial++) {
+    char name[16];
+    snprintf(name, sizeof name, "rand%d", trial);
+    ko_load_case *lc = NULL;
+    KO_CHECK_OK(ko_frame_add_case(f, name, &lc, &ctx), &ctx);
+    lc->torsion_node = -1;
+    ko_case_add_support(lc, f->body_node, KO_DOF_ALL, &ctx);
+    double F[4];
+    for (int w = 0; w < 4; w++) {
+      seed = seed * 1103515245u + 12345u;
+      F[w] = ((double)(seed >> 8) / (double)(1u << 24) - 0.5) * 2000.0;
+      ko_case_add_load(lc, f->hub[w], (double[6]){0, 0, F[w], 0, 0, 0}, &ctx);
+    }
+    ko_static_result *r = NULL;
+    KO_CHECK_OK(ko_static_solve(f, lc, &r, &ctx), &ctx);
+    if (!r) continue;
+    double umax = 0;
+    for (int i = 0; i < 4; i++) umax = fmax(umax, fabs(r->u_full[6 * f->hub[i] + 2]));
+    for (int i = 0; i < 4; i++) {
+      double u = 0;
+      for (int j = 0; j < 4; j++) u += hc->C_m_per_N[i][j] * F[j];
+      KO_CHECK_CLOSE(u, r->u_full[6 * f->hub[i] + 2], 1e-9, 1e-12 * umax);
+    }
+    ko_static_result_destroy(&r);
+  }
+  ko_frame_destroy(&f);
+}
+
+static void check_refactor(ko_frame *f, int group) {
+  ko_ctx ctx;
+  ko_ctx_init(&ctx);
+  ko_condenser *c = NULL;
+  KO_CHECK_OK(ko_condenser_create(f, &c, &ctx), &ctx);
+  if (!c) return;
+  ko_hub_compliance a, b, a0;
+  KO_CHECK_OK(ko_condenser_run(c, f, &a0, &ctx), &ctx);
+  ko_section saved = f->groups[group].section;
+  f->groups[group].section.od_m *= 0.85;
+  if (f->groups[group].section.kind == KO_SECTION_TUBE) f->groups[group].section.t_m *= 1.3;
+  KO_CHECK_OK(ko_condenser_run(c, f, &a, &ctx), &ctx);
+  KO_CHECK_OK(ko_fem_condense(f, &b, &ctx), &ctx);
+  for (int i = 0; i < 4; i++)
+    for (int j = 0; j < 4; j++) {
+      KO_CHECK_CLOSE(a.C_m_per_N[i][j], b.C_m_per_N[i][j], 1e-12, 1e-18);
+      KO_CHECK_CLOSE(a.K_N_per_m[i][j], b.K_N_per_m[i][j], 1e-10, 1e-6);
+    }
+  KO_CHECK(fabs(a.C_m_per_N[0][0] - a0.C_m_per_N[0][0]) > 1e-3 * a0.C_m_per_N[0][0]);
+  f->groups[group].section = saved;
+  KO_CHECK_OK(ko_condenser_run(c, f, &a, &ctx), &ctx); /* back: same as the first run */
+  for (int i = 0; i < 4; i++)
+    for (int j = 0; j < 4; j++) KO_CHECK_CLOSE(a.C_m_per_N[i][j], a0.C_m_per_N[i][j], 1e-13, 0);
+  ko_condenser_destroy(&c);
+}
+
+static void test_outrigger_consistency(void) {
+  ko_ctx ctx;
+  ko_ctx_init(&ctx);
+  ko_frame *f = outrigger_frame(0.6, 0.45, 0.96, 1.16, 5, &ctx);
+  ko_hub_compliance hc;
+  KO_CHECK_OK(ko_fem_condense(f, &hc, &ctx), &ctx);
+  check_full_model(f, &hc);
+  check_refactor(f, 0);
+  /* a hub tied to the clamped body cannot move: a clear input error */
+  f->hub[KO_RR] = f->body_node;
+  ko_ctx c2;
+  ko_ctx_init(&c2);
+  KO_CHECK(ko_fem_condense(f, &hc, &c2) == KO_ERR_INPUT);
+  KO_CHECK(strstr(c2.message, "hub RR") != NULL);
+  f->body_node = -1;
+  ko_ctx_init(&c2);
+  KO_CHECK(ko_fem_condense(f, &hc, &c2) == KO_ERR_INPUT);
+  KO_CHECK(strstr(c2.message, "body") != NULL);
+  ko_frame_destroy(&f);
+}
+
+/* The reader's small frame (rectangle, bends, optional bar, axle, spider). */
+static void test_small_frame(void) {
+  ko_ctx ctx;
+  ko_ctx_init(&ctx);
+  char path[1024];
+  ko_frame *f = NULL;
+  KO_CHECK_OK(ko_io_read_frame(ko_test_path("tests/data/frames/small.yaml", path, sizeof path),
+                               &f, &ctx),
+              &ctx);
+  if (!f) return;
+  ko_hub_compliance hc;
+  /* its spider ties only the translations of two mounts (ml, mr) to the
+   * body: with the body clamped the frame can still turn about the line
+   * ml-mr (ry), which must be reported as a mechanism, not a number */
+  ko_ctx c1;
+  ko_ctx_init(&c1);
+  KO_CHECK(ko_fem_condense(f, &hc, &c1) == KO_ERR_MECHANISM);
+  KO_CHECK(strstr(c1.message, "DOF ry") != NULL);
+  for (size_t l = 0; l < f->n_links; l++)
+    if (f->links[l].body) f->links[l].dofs = KO_DOF_ALL;
+  KO_CHECK_OK(ko_fem_condense(f, &hc, &ctx), &ctx);
+  check_k_times_c(&hc);
+  for (int i = 0; i < 4; i++) KO_CHECK(hc.C_m_per_N[i][i] > 0 && hc.wheel_rate_N_per_m[i] > 0);
+  KO_CHECK(hc.twist_stiffness_N_per_m > 0 && hc.torsional_stiffness_Nmm_per_deg > 0);
+  check_full_model(f, &hc);
+  int g = ko_frame_find_group(f, "main");
+  KO_CHECK(g >= 0);
+  if (g >= 0) check_refactor(f, g);
+  /* switching the optional bar on in the same condenser equals from scratch */
+  int bar = ko_frame_find_group(f, "bar");
+  if (bar >= 0) {
+    ko_condenser *c = NULL;
+    ko_hub_compliance a, b;
+    int was = f->groups[bar].present;
+    KO_CHECK_OK(ko_condenser_create(f, &c, &ctx), &ctx);
+    f->groups[bar].present = !was;
+    KO_CHECK_OK(ko_condenser_run(c, f, &a, &ctx), &ctx);
+    KO_CHECK_OK(ko_fem_condense(f, &b, &ctx), &ctx);
+    for (int i = 0; i < 4; i++)
+      for (int j = 0; j < 4; j++) KO_CHECK_CLOSE(a.C_m_per_N[i][j], b.C_m_per_N[i][j], 1e-12, 1e-18);
+    f->groups[bar].present = was;
+    ko_condenser_destroy(&c);
+  }
+  ko_frame_destroy(&f);
+}
+
+int main(void) {
+  test_closed_form();
+  test_outrigger_consistency();
+  test_small_frame();
+  return ko_test_result();
+}
