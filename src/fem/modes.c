@@ -539,7 +539,8 @@ static ko_status mirror_nodes(const ko_frame *f, double yc, double tol, size_t *
 }
 
 /* Classification (docs/modes.md): z_share = sum m_i uz_i^2 / sum m_i |u_i|^2;
- * symmetry = sum m_i uz_i uz_mirror(i) / sum m_i uz_i^2 over mirrored nodes. */
+ * symmetry = sum m_i uz_i uz_i' / sqrt(sum m_i uz_i^2 sum m_i uz_i'^2) over
+ * the nodes i with a mirror node i' (a weighted correlation, in [-1, 1]). */
 static ko_status classify(const ko_frame *f, ko_modes *m, int with_body, ko_ctx *ctx) {
   size_t nn = f->n_nodes;
   double *w = ko_calloc(ctx, nn ? nn : 1, sizeof *w);
@@ -561,18 +562,20 @@ static ko_status classify(const ko_frame *f, ko_modes *m, int with_body, ko_ctx 
   if ((st = mirror_nodes(f, yc, tol, mirror, ctx))) goto done;
   for (size_t k = 0; k < m->n; k++) {
     const double *p = m->phi + k * 6 * nn;
-    double ez = 0, exy = 0, szz = 0, sz2 = 0;
+    double ez = 0, exy = 0, szz = 0, sz2 = 0, sm2 = 0;
     for (size_t i = 0; i < nn; i++) {
       const double *u = p + 6 * i;
       ez += w[i] * u[2] * u[2];
       exy += w[i] * (u[0] * u[0] + u[1] * u[1]);
       if (mirror[i] != SIZE_MAX) {
-        szz += w[i] * u[2] * p[6 * mirror[i] + 2];
+        double um = p[6 * mirror[i] + 2];
+        szz += w[i] * u[2] * um;
         sz2 += w[i] * u[2] * u[2];
+        sm2 += w[i] * um * um;
       }
     }
     m->z_share[k] = ez + exy > 0 ? ez / (ez + exy) : 0;
-    m->symmetry[k] = sz2 > 0 ? szz / sz2 : 0;
+    m->symmetry[k] = sz2 > 0 && sm2 > 0 ? szz / sqrt(sz2 * sm2) : 0;
     if (k < m->n_rigid) m->type[k] = KO_MODE_RIGID;
     else if (m->z_share[k] < 0.5) m->type[k] = KO_MODE_INPLANE;
     else m->type[k] = m->symmetry[k] >= 0 ? KO_MODE_BENDING : KO_MODE_TWISTING;

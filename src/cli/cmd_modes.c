@@ -1,0 +1,142 @@
+/* kartopt modes FRAME: free-free natural modes of the bare frame (DESIGN.md
+ * 3.4): the rigid-body modes apart, then the elastic modes with their type
+ * (out-of-plane bending, twisting, in-plane); optionally the shapes as a VTK
+ * file for ParaView. */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "cli/cli.h"
+#include "io/io.h"
+
+const char ko_cmd_modes_summary[] = "free-free natural frequencies and mode shapes (VTK)";
+
+static const char usage[] =
+    "kartopt modes FRAME [--count N] [--max-hz F] [--json] [--vtk FILE]\n"
+    "                    [--element-scale S] [--lumped] [--with-body]\n"
+    "  FRAME               frame file\n"
+    "  --count N           elastic modes wanted (default 20, or all up to --max-hz)\n"
+    "  --max-hz F          elastic modes up to F Hz (with --count: at most N of them)\n"
+    "  --json              one JSON object on stdout\n"
+    "  --vtk FILE          frame and one vector field per elastic mode (ParaView)\n"
+    "  --element-scale S   multiply the file's element length by S (0.5: 2x finer)\n"
+    "  --lumped            lumped instead of consistent element mass\n"
+    "  --with-body         include the driver/engine masses (default: bare frame)";
+
+int ko_cmd_modes(int argc, char **argv) {
+  const char *path = NULL, *vtk = NULL;
+  int as_json = 0;
+  long count = 0;
+  double max_hz = 0;
+  ko_io_frame_options fopt = {1.0};
+  ko_modes_options mo = {0};
+  for (int i = 1; i < argc; i++) {
+    const char *a = argv[i];
+    int has_val = i + 1 < argc;
+    if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
+      printf("usage: %s\n\n%s\n", usage, ko_cmd_modes_summary);
+      return 0;
+    } else if (!strcmp(a, "--json")) {
+      as_json = 1;
+    } else if (!strcmp(a, "--lumped")) {
+      mo.lumped = 1;
+    } else if (!strcmp(a, "--with-body")) {
+      mo.with_body = 1;
+    } else if (!strcmp(a, "--count")) {
+      if (!has_val || ko_cli_parse_long(argv[i + 1], 1, 100000, &count))
+        return ko_cli_usage_error("modes", usage, "--count needs a whole number from 1 to 100000");
+      i++;
+    } else if (!strcmp(a, "--max-hz")) {
+      if (!has_val || ko_cli_parse_double(argv[i + 1], &max_hz) || !(max_hz > 0))
+        return ko_cli_usage_error("modes", usage, "--max-hz needs a positive number");
+      i++;
+    } else if (!strcmp(a, "--vtk")) {
+      if (!has_val) return ko_cli_usage_error("modes", usage, "--vtk needs a file name");
+      vtk = argv[++i];
+    } else if (!strcmp(a, "--element-scale")) {
+      if (!has_val || ko_cli_parse_double(argv[i + 1], &fopt.element_length_scale) ||
+          !(fopt.element_length_scale > 0))
+        return ko_cli_usage_error("modes", usage, "--element-scale needs a positive number");
+      i++;
+    } else if (a[0] == '-') {
+      return ko_cli_usage_error("modes", usage, "unknown option '%s'", a);
+    } else if (path) {
+      return ko_cli_usage_error("modes", usage, "one frame file only");
+    } else {
+      path = a;
+    }
+  }
+  if (!path) return ko_cli_usage_error("modes", usage, "a frame file is needed");
+  mo.eigs.count = (size_t)count;
+  mo.eigs.max_hz = max_hz;
+
+  ko_ctx ctx;
+  ko_ctx_init(&ctx);
+  ko_frame *f = NULL;
+  ko_modes *m = NULL;
+  if (ko_cli_load_frame_opts(path, &fopt, &f, &ctx) || ko_modes_compute(f, &mo, &m, &ctx) ||
+      (vtk && ko_vtk_write_modes(vtk, f, m, &ctx))) {
+    ko_modes_destroy(&m);
+    ko_frame_destroy(&f);
+    return ko_cli_fail("modes", &ctx);
+  }
+  /* the paper's targets: first bending, first and second twisting */
+  double first_bend = NAN, twist[2] = {NAN, NAN};
+  size_t n_twist = 0;
+  for (size_t k = m->n_rigid; k < m->n; k++) {
+    if (m->type[k] == KO_MODE_BENDING && isnan(first_bend)) first_bend = m->f_Hz[k];
+    if (m->type[k] == KO_MODE_TWISTING && n_twist < 2) twist[n_twist++] = m->f_Hz[k];
+  }
+  int rc = 0;
+  if (m->n_rigid != 6)
+    fprintf(stderr,
+            "kartopt modes: warning: %zu rigid-body modes below 1 Hz, expected 6 for a free "
+            "frame%s\n",
+            m->n_rigid, m->n_rigid > 6 ? " (the frame has a mechanism)" : "");
+  if (as_json) {
+    json_t *o = json_object(), *rb = json_array(), *fr = json_array(), *ty = json_array(),
+           *zs = json_array(), *sy = json_array();
+    for (size_t k = 0; k < m->n; k++) {
+      if (k < m->n_rigid) {
+        json_array_append_new(rb, json_real(m->f_Hz[k]));
+        continue;
+      }
+      json_array_append_new(fr, json_real(m->f_Hz[k]));
+      json_array_append_new(ty, json_string(ko_mode_type_name(m->type[k])));
+      json_array_append_new(zs, json_real(m->z_share[k]));
+      json_array_append_new(sy, json_real(m->symmetry[k]));
+    }
+    json_object_set_new(o, "frame", json_string(f->name));
+    json_object_set_new(o, "file", json_string(path));
+    json_object_set_new(o, "free_dofs", json_integer((json_int_t)m->n_free));
+    json_object_set_new(o, "rigid_body_frequencies_Hz", rb);
+    json_object_set_new(o, "frequencies_Hz", fr);
+    json_object_set_new(o, "mode_types", ty);
+    json_object_set_new(o, "z_energy_share", zs);
+    json_object_set_new(o, "z_symmetry", sy);
+    json_object_set_new(o, "first_bending_Hz", isnan(first_bend) ? json_null() : json_real(first_bend));
+    json_object_set_new(o, "first_twisting_Hz", isnan(twist[0]) ? json_null() : json_real(twist[0]));
+    json_object_set_new(o, "second_twisting_Hz", isnan(twist[1]) ? json_null() : json_real(twist[1]));
+    json_object_set_new(o, "max_backward_error", json_real(m->max_residual));
+    json_object_set_new(o, "seconds", json_real(m->seconds));
+    if (vtk) json_object_set_new(o, "vtk", json_string(vtk));
+    rc = ko_cli_print_json(o);
+  } else {
+    printf("frame %s (%s): %zu free DOFs, %s mass, %s\n", f->name, path, m->n_free,
+           mo.lumped ? "lumped" : "consistent", mo.with_body ? "with the body masses" : "bare");
+    printf("  rigid-body modes (%zu):", m->n_rigid);
+    for (size_t k = 0; k < m->n_rigid; k++) printf(" %.3g", m->f_Hz[k]);
+    printf(" Hz\n");
+    printf("  %4s %10s  %-9s %8s %9s\n", "mode", "f (Hz)", "type", "z share", "symmetry");
+    for (size_t k = m->n_rigid; k < m->n; k++)
+      printf("  %4zu %10.2f  %-9s %8.3f %+9.3f\n", k - m->n_rigid + 1, m->f_Hz[k],
+             ko_mode_type_name(m->type[k]), m->z_share[k], m->symmetry[k]);
+    printf("  first bending %.1f Hz, first twisting %.1f Hz, second twisting %.1f Hz "
+           "(paper: 41.8, 46.5, 102.2)\n",
+           first_bend, twist[0], twist[1]);
+    if (vtk) printf("  mode shapes written to %s\n", vtk);
+  }
+  ko_modes_destroy(&m);
+  ko_frame_destroy(&f);
+  return rc;
+}
