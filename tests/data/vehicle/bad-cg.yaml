@@ -1,0 +1,3 @@
+extend: kart.yaml
+vehicle:
+  cg: {x_mm: -625, behind_front_axle_mm: 625}

@@ -1,0 +1,3 @@
+extend: kart.yaml
+vehicle:
+  mass_kg: -135

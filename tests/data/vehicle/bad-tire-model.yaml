@@ -1,0 +1,4 @@
+extend: kart.yaml
+vehicle:
+  tires:
+    rear: {model: radial}

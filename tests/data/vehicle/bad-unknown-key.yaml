@@ -1,0 +1,3 @@
+extend: kart.yaml
+vehicle:
+  steering: {castor_deg: 14}

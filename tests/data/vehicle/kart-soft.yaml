@@ -1,0 +1,10 @@
+# kart.yaml with softer front tires (0.6 bar), less caster, bilinear rear
+# tires and a heavier driver: the vehicle block is merged key by key.
+extend: kart.yaml
+name: vehicle-kart-soft
+vehicle:
+  mass_kg: 150
+  tires:
+    front: {pressure_bar: 0.6}
+    rear: {model: bilinear, bilinear: {alpha_sat_deg: 3}}
+  steering: {caster_deg: 10}
