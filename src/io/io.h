@@ -112,4 +112,71 @@ ko_status ko_vtk_write_modes(const char *path, const ko_frame *f, const ko_modes
 ko_status ko_vtk_write_modes(const char *path, const ko_frame *f, const ko_modes *m,
                              ko_ctx *ctx);
 
+/* ===== Nastran bulk data (src/io/bdf_read.c, bdf_write.c; docs/nastran.md) =====
+ * Reader: GRID, CORD2R, CBEAM, CBAR, CROD, PBEAML (TUBE, TUBE2, ROD, BAR),
+ * PBEAM, PBAR, PROD, MAT1, RBE2, CONM2, SPC, SPC1, FORCE, MOMENT, INCLUDE in
+ * small-, large- and free-field format.  Property ids become tube groups
+ * ("PID12", or the name of a "$ kartopt group 12 NAME" comment); hub points,
+ * the mass body, units and names come from "$ kartopt ..." comments
+ * (docs/nastran.md).  Bad input is KO_ERR_INPUT with file, line, column and
+ * the card and field ("CBEAM 7 field 3 (PID)"); a missing file KO_ERR_IO. */
+typedef struct ko_bdf_report {
+  size_t n_cards;          /* bulk-data cards read into the frame */
+  size_t n_unsupported;    /* cards not modelled, skipped */
+  char unsupported[512];   /* their names and counts: "PSHELL x1, CQUAD4 x12" */
+  size_t n_notes;          /* approximations and defaults applied */
+  char notes[1536];        /* "; "-separated, for one warning line */
+} ko_bdf_report;
+/* Reads path into *out (caller owns: ko_frame_destroy).  report (may be NULL)
+ * receives the unsupported cards and notes: show them to the user. */
+ko_status ko_io_read_bdf_ex(const char *path, ko_frame **out, ko_bdf_report *report,
+                            ko_ctx *ctx);
+/* As ko_io_read_bdf_ex without the report (for tools that cannot show it). */
+ko_status ko_io_read_bdf(const char *path, ko_frame **out, ko_ctx *ctx);
+
+typedef enum { KO_BDF_LARGE = 0, KO_BDF_SMALL = 1, KO_BDF_FREE = 2 } ko_bdf_format;
+/* Writes frame f as a SOL 101 input deck: executive and case control (one
+ * SUBCASE for load case case_name, or for every case when case_name is NULL)
+ * and the bulk data in format fmt, SI units (m, kg, s, N), with the
+ * "$ kartopt" comments that let ko_io_read_bdf rebuild the same frame (names,
+ * hubs, body, optional groups; elements of absent groups are written as
+ * comments).  KO_ERR_INPUT when case_name is not a case of f, KO_ERR_IO
+ * naming the file when it cannot be written. */
+ko_status ko_io_write_bdf_fmt(const ko_frame *f, const char *case_name, ko_bdf_format fmt,
+                              const char *path, ko_ctx *ctx);
+/* Large-field format (16-character reals, about 10 significant digits). */
+ko_status ko_io_write_bdf(const ko_frame *f, const char *case_name, const char *path,
+                          ko_ctx *ctx);
+
+/* ===== ParaView VTK (src/io/vtk.c) ========================================
+ * The frame as a VTK XML unstructured grid (.vtu, ASCII) or, when path ends
+ * in ".vtk", legacy ASCII: points are the nodes (m), cells are the beam
+ * elements (VTK_LINE, in element order) followed by one line per rigid-link
+ * dependent.  Always written: point data node_id (BDF GRID id = index + 1),
+ * tube_radius_m (largest outer radius of a present element at the node);
+ * cell data group, member, present, kind (0 beam, 1 rigid link),
+ * tube_radius_m, wall_m.  Callers add fields: a point field has n_nodes
+ * tuples, a cell field n_elements tuples (rigid-link cells get 0).  Tuple i,
+ * component k is values[i * stride + k] (stride 0 means n_components), so a
+ * full displacement vector u (6 per node) gives the translations with
+ * {"displacement_m", u, 3, 6} and the rotations with {"rotation_rad", u + 3,
+ * 3, 6}; mode shapes are one such field each.  Non-finite values are
+ * written as 0. */
+typedef struct ko_vtk_field {
+  const char *name;     /* no spaces */
+  const double *values;
+  int n_components;     /* 1 (scalar) .. 9 */
+  size_t stride;        /* doubles between tuples; 0 = n_components */
+} ko_vtk_field;
+typedef struct ko_vtk_fields {
+  const ko_vtk_field *point; /* per node */
+  size_t n_point;
+  const ko_vtk_field *cell;  /* per element */
+  size_t n_cell;
+} ko_vtk_fields;
+/* fields may be NULL.  KO_ERR_IO naming the file when it cannot be written,
+ * KO_ERR_INPUT for a field without values or a bad component count. */
+ko_status ko_io_write_vtk(const ko_frame *f, const ko_vtk_fields *fields, const char *path,
+                          ko_ctx *ctx);
+
 #endif
