@@ -19,6 +19,16 @@ void ko_sim_options_default(ko_sim_options *o) {
   o->steer_model = KO_STEER_LINKAGE;
   o->speed_stiffening = 1;
   o->min_speed_m_per_s = 1.0;
+  o->slip_limit = 0.08;
+}
+
+/* Modulation factor of the driver (docs/dynamics.md 2): 1 for |kappa| up to
+ * half the limit, falling linearly to 0 at the limit, on the side where the
+ * torque pushes the slip (sign +1 driving, -1 braking). */
+static double slip_fade(double kappa, double limit, double sign) {
+  if (!(limit > 0)) return 1.0;
+  double k = sign * kappa, f = (limit - k) / (0.5 * limit);
+  return f >= 1.0 ? 1.0 : f <= 0.0 ? 0.0 : f;
 }
 
 /* Steering-wheel angle whose mean front wheel angle is mean_rad, by linear
@@ -98,11 +108,14 @@ ko_status ko_dyn_eval(ko_sim *s, const ko_sim_options *opt, int paper, const dou
     T = F_ctrl * rw;
   } else {
     T = F_ctrl * rw;
+    double k_axle = (om * rw - vx) / fmax(fabs(vx), vmin);
     if (T > 0) {
       T = fmin(T, v->drive_torque_max_N_m);
       if (v->engine_power_W > 0) T = fmin(T, v->engine_power_W / fmax(om, vmin / rw));
+      T *= slip_fade(k_axle, opt->slip_limit, 1.0);
     } else {
       double Tb = fmin(-T, v->brake_torque_max_N_m);
+      Tb *= slip_fade(k_axle, opt->slip_limit, -1.0);
       T = -Tb * smooth_sign(om, 0.1);
     }
     F_ctrl = 0.0;

@@ -32,6 +32,7 @@ void ko_maneuver_default(ko_maneuver *m, ko_maneuver_kind kind) {
   m->gate_in_m = 10.0;
   m->gate_out_m = 0.0; /* 0: 5 m before the end of the exit straight */
   m->edge_margin_m = -1.0;
+  m->max_sideslip_rad = 20.0 * KO_DEG;
   m->ramp_m_per_s3 = 0.25;
   m->speed_end_m_per_s = 20.0;
   m->fit_ay_lo_m_per_s2 = 1.0;

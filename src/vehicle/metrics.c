@@ -88,6 +88,8 @@ void ko_met_sample(ko_metrics *met, ko_met_acc *acc, const ko_maneuver *m, int p
   if (fabs(x[KO_S_R]) > met->peak_yaw_rate_rad_per_s)
     met->peak_yaw_rate_rad_per_s = fabs(x[KO_S_R]);
   if (fabs(tp->offset_m) > met->max_track_offset_m) met->max_track_offset_m = fabs(tp->offset_m);
+  double beta = x[KO_S_VX] > 0 ? fabs(atan(x[KO_S_VY] / x[KO_S_VX])) : 0.5 * KO_PI;
+  if (beta > met->max_sideslip_rad) met->max_sideslip_rad = beta;
   int inner = ev->ay >= 0 ? KO_RL : KO_RR;
   int inner_off = !(ev->loads.contact & (1u << inner));
   int any_off = (ev->loads.contact & 0xfu) != 0xfu;

@@ -180,7 +180,7 @@ static ko_status run_once(ko_sim *s, const ko_maneuver *m, double vc, int stop_o
     a_lag[0] = ev.ax;
     a_lag[1] = ev.ay;
     if (closed) {
-      if (fabs(tp.offset_m) > half) {
+      if (fabs(tp.offset_m) > half || met->max_sideslip_rad > m->max_sideslip_rad) {
         met->inside_track = 0;
         if (stop_off_track) break;
       }

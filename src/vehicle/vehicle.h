@@ -186,6 +186,9 @@ typedef struct ko_sim_options {
   ko_steer_model steer_model;
   int speed_stiffening;     /* 1: tire radial stiffness follows the speed */
   double min_speed_m_per_s; /* floor of the slip denominators (default 1) */
+  double slip_limit;        /* driver's brake/throttle modulation: axle torque
+                             * faded out between 0.5 and 1 times this rear slip
+                             * ratio (default 0.08; 0: off) */
 } ko_sim_options;
 void ko_sim_options_default(ko_sim_options *o);
 
@@ -242,6 +245,7 @@ typedef struct ko_maneuver {
   double speed_lo_m_per_s, speed_hi_m_per_s, speed_tol_m_per_s; /* bisection */
   double gate_in_m, gate_out_m;         /* gate stations along the path */
   double edge_margin_m;                 /* CG to track edge; < 0: half the widest track */
+  double max_sideslip_rad;              /* |atan(v_y/v_x)| above this: control lost */
   /* circle: radius path.radius_m, target speed speed0 + ramp t up to speed_end */
   double ramp_m_per_s3, speed_end_m_per_s;
   double fit_ay_lo_m_per_s2, fit_ay_hi_m_per_s2; /* understeer fit range */
@@ -279,7 +283,9 @@ typedef struct ko_metrics {
   double corner_speed_m_per_s;      /* fastest speed found that stays inside */
   int corner_speed_at_bracket;      /* 1: the bracket's upper end stayed inside */
   double max_track_offset_m;        /* max |CG offset| from the centre line */
-  int inside_track;                 /* 1 when max offset <= half width - margin */
+  double max_sideslip_rad;          /* max |atan(v_y / v_x)| (v_x <= 0: pi/2) */
+  int inside_track;                 /* 1: offset <= half width - margin, sideslip
+                                     * <= max_sideslip, exit gate reached */
   size_t n_runs;                    /* simulations made (bisection) */
   /* circle */
   double understeer_gradient_rad_per_m_s2; /* d delta / d a_y (fit) */
