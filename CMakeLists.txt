@@ -56,6 +56,19 @@ target_link_libraries(kartopt_lib PUBLIC
 target_compile_definitions(kartopt_lib PUBLIC
   KO_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
+# --- optional: MPI (Open MPI, Debian libopenmpi-dev) for --mpi runs ---------
+# Sub-problems spread over ranks (src/optim/mpi.c); without MPI the code
+# builds and --mpi reports that it is not available.
+option(KO_MPI "Use MPI for distributed sub-problems when it is found" ON)
+if(KO_MPI)
+  find_package(MPI COMPONENTS C)
+  if(MPI_C_FOUND)
+    target_link_libraries(kartopt_lib PUBLIC MPI::MPI_C)
+    target_compile_definitions(kartopt_lib PUBLIC KO_HAVE_MPI=1)
+    message(STATUS "kartopt: MPI found, --mpi enabled (${MPIEXEC_EXECUTABLE})")
+  endif()
+endif()
+
 # --- the program: a command table generated from src/cli/cmd_*.c -------------
 file(GLOB KO_CLI_CMDS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/cli/cmd_*.c")
 file(GLOB KO_CLI_OTHER CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/cli/*.c")

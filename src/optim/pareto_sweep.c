@@ -1,0 +1,690 @@
+/* The epsilon-constraint sweep (Haimes, Lasdon and Wismer 1971; Miettinen,
+ * "Nonlinear multiobjective optimization", 1999, ch. 3.2) on top of the
+ * single-objective NLopt driver: anchors (single-objective optima) give the
+ * ideal point and, through the payoff table, the nadir estimate; the epsilon
+ * sub-problems minimise objective 1 subject to bounds on the others.  Each
+ * sub-problem is a run of its own in the run database; every feasible
+ * evaluation of every sub-problem joins the front. */
+#include "optim/pareto_impl.h"
+
+#include <jansson.h>
+#include <math.h>
+#include <pthread.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+void ko_pareto_objective_metric(const ko_problem *p, size_t j, char *buf, size_t size) {
+  if (p->objectives[j].kind != KO_OBJ_ANALYTIC) {
+    snprintf(buf, size, "%s", ko_objective_name(p->objectives[j].kind));
+    return;
+  }
+  size_t idx = 0;
+  for (size_t i = 0; i < j; i++)
+    if (p->objectives[i].kind == KO_OBJ_ANALYTIC) idx++;
+  snprintf(buf, size, "f%zu", idx + 1);
+}
+
+size_t ko_pareto_n_subproblems(int m, size_t n_eps) {
+  return 2 * (size_t)m + (m == 2 ? n_eps : n_eps * n_eps);
+}
+
+/* ---- the wrapped evaluator: objective j, epsilon bounds as constraints --- */
+
+typedef struct wrap {
+  const ko_evaluator *inner;
+  size_t primary;          /* metric index of the objective minimised */
+  int n_eps;
+  size_t eps_metric[2];
+  int eps_sense[2];
+  double eps[2], scale[2]; /* min-form bound and normalisation */
+} wrap;
+
+/* Constraint g = (sense f - eps) / (nadir - ideal) <= 0 appended after the
+ * problem's own constraints; the objective is the primary metric. */
+static ko_status wrap_evaluate(void *self, size_t sub, const double *x, ko_eval_out *out,
+                               ko_ctx *ctx) {
+  wrap *w = self;
+  ko_status s = w->inner->ops->evaluate(w->inner->self, sub, x, out, ctx);
+  if (s || out->status != KO_OK) return s;
+  out->objective = out->metrics[w->primary];
+  size_t nb = w->inner->n_constraints;
+  for (int j = 0; j < w->n_eps; j++)
+    out->constraints[nb + j] =
+        (w->eps_sense[j] * out->metrics[w->eps_metric[j]] - w->eps[j]) / w->scale[j];
+  return KO_OK;
+}
+
+static const ko_evaluator_ops wrap_ops = {"pareto-eps", wrap_evaluate, NULL};
+
+/* ---- sweep state ----------------------------------------------------------- */
+
+typedef struct sub_task {
+  size_t k;
+  int primary;        /* objective minimised */
+  int n_eps;          /* bounded objectives */
+  int con_obj[2];     /* which objectives are bounded */
+  double eps[2];      /* their min-form bounds */
+  double scale[2];    /* and the bound's normalisation */
+  double *x0;         /* warm start, or NULL (the variables' start) */
+  ko_problem q;       /* shallow copy of the problem with its own objective/hash */
+  ko_objective_spec spec;
+  long long run_id;
+  const char **cnames;
+  char eps_names[2][80];
+  /* results */
+  int have_best;
+  double *best_x;
+  double best_fmin[KO_PARETO_MAX_OBJ]; /* all objectives, min-form, at the best */
+  long long n_evals;
+  int interrupted;
+  int failed;          /* NLopt failed on it (message), the sweep went on */
+  char message[512];
+  ko_status status;
+} sub_task;
+
+typedef struct sweep {
+  const ko_problem *p;
+  const ko_pareto_sweep_options *opt;
+  int m;
+  size_t n_eps;
+  char names[KO_PARETO_MAX_OBJ][64];
+  int senses[KO_PARETO_MAX_OBJ];
+  size_t metric[KO_PARETO_MAX_OBJ];
+  size_t nb; /* the problem's own constraints */
+  ko_evaluator **evs; /* per worker */
+  int n_workers;
+  sub_task *tasks;    /* all sub-problems, by k */
+  size_t n_tasks;
+  size_t *list;       /* the tasks of the current phase */
+  pthread_mutex_t lock;
+  size_t done, total;
+  double t0;
+  int have_ref;
+  double ideal[KO_PARETO_MAX_OBJ], nadir[KO_PARETO_MAX_OBJ];
+  long long sweep_id;
+} sweep;
+
+static ko_status sweep_exec(sqlite3 *db, const char *sql, const char *path, ko_ctx *ctx) {
+  char *err = NULL;
+  if (sqlite3_exec(db, sql, NULL, NULL, &err) != SQLITE_OK) {
+    ko_status s = ko_fail(ctx, KO_ERR_IO, "run database %s: %s", path, err ? err : "error");
+    sqlite3_free(err);
+    return s;
+  }
+  return KO_OK;
+}
+
+static char *json_vec(const double *v, size_t n) {
+  json_t *a = json_array();
+  for (size_t i = 0; i < n; i++) json_array_append_new(a, isfinite(v[i]) ? json_real(v[i]) : json_null());
+  char *s = json_dumps(a, JSON_COMPACT | JSON_REAL_PRECISION(17));
+  json_decref(a);
+  return s;
+}
+
+/* The sub-problem's problem: objective `primary`, a hash of its own. */
+static void task_setup(sweep *S, sub_task *T) {
+  const ko_problem *p = S->p;
+  T->q = *p;
+  T->spec = p->objectives[T->primary];
+  T->q.objectives = &T->spec;
+  T->q.n_objectives = 1;
+  ko_sha256 h;
+  ko_sha256_init(&h);
+  char head[256];
+  snprintf(head, sizeof head, "%s|pareto|n_eps=%zu|k=%zu|primary=%d|neps=%d|con=%d,%d|",
+           p->inputs_hash, S->n_eps, T->k, T->primary, T->n_eps, T->con_obj[0], T->con_obj[1]);
+  ko_sha256_update(&h, head, strlen(head));
+  ko_sha256_update(&h, T->eps, sizeof(double) * (size_t)T->n_eps);
+  ko_sha256_update(&h, T->scale, sizeof(double) * (size_t)T->n_eps);
+  if (T->x0) ko_sha256_update(&h, T->x0, sizeof(double) * p->n_vars);
+  ko_sha256_final(&h, T->q.inputs_hash);
+  snprintf(T->q.name, sizeof T->q.name, "%.100s/k%zu", p->name, T->k);
+}
+
+static ko_status task_names(sweep *S, sub_task *T, const ko_evaluator *ev, ko_ctx *ctx) {
+  T->cnames = ko_calloc(ctx, S->nb + 2, sizeof *T->cnames);
+  if (!T->cnames) return ctx->status;
+  for (size_t i = 0; i < S->nb; i++) T->cnames[i] = ev->constraint_names[i];
+  for (int j = 0; j < T->n_eps; j++) {
+    snprintf(T->eps_names[j], sizeof T->eps_names[j], "eps_%s", S->names[T->con_obj[j]]);
+    T->cnames[S->nb + j] = T->eps_names[j];
+  }
+  return KO_OK;
+}
+
+static void task_wrap(sweep *S, sub_task *T, const ko_evaluator *inner, wrap *w,
+                      ko_evaluator *wev) {
+  memset(w, 0, sizeof *w);
+  w->inner = inner;
+  w->primary = S->metric[T->primary];
+  w->n_eps = T->n_eps;
+  for (int j = 0; j < T->n_eps; j++) {
+    w->eps_metric[j] = S->metric[T->con_obj[j]];
+    w->eps_sense[j] = S->senses[T->con_obj[j]];
+    w->eps[j] = T->eps[j];
+    w->scale[j] = T->scale[j];
+  }
+  wev->ops = &wrap_ops;
+  wev->self = w;
+  wev->n_constraints = S->nb + (size_t)T->n_eps;
+  wev->constraint_names = T->cnames;
+  wev->n_metrics = inner->n_metrics;
+  wev->metric_names = inner->metric_names;
+}
+
+static void report(sweep *S, size_t k) {
+  if (!S->opt->progress) return;
+  ko_pareto_progress pr = {0};
+  pr.done = S->done;
+  pr.total = S->total;
+  pr.k = k;
+  pr.elapsed_s = ko_seconds() - S->t0;
+  /* the front so far, read back from the database (read-only) */
+  sqlite3 *db = NULL;
+  if (sqlite3_open_v2(S->opt->db_path, &db, SQLITE_OPEN_READONLY, NULL) == SQLITE_OK) {
+    sqlite3_busy_timeout(db, 10000);
+    ko_ctx c;
+    ko_ctx_init(&c);
+    ko_pareto_front *F = NULL;
+    if (ko_pareto_front_read(db, S->opt->db_path, NULL, 0, S->sweep_id,
+                             (const char(*)[64])S->names, S->senses, S->m,
+                             S->p->constraint_tol, S->have_ref ? S->ideal : NULL,
+                             S->have_ref ? S->nadir : NULL, &F, &c) == KO_OK) {
+      pr.evals = F->n_evals;
+      pr.front_size = F->n;
+      pr.hypervolume = F->hypervolume;
+      pr.have_hv = S->have_ref;
+    }
+    ko_pareto_front_destroy(&F);
+  }
+  sqlite3_close(db);
+  S->opt->progress(S->opt->progress_user, &pr);
+}
+
+static ko_status run_task(size_t t, int worker, void *user, ko_ctx *ctx) {
+  sweep *S = user;
+  sub_task *T = &S->tasks[S->list[t]];
+  const ko_problem *p = S->p;
+  if (!S->evs[worker] && S->opt->make_evaluator(p, &S->evs[worker], ctx)) return ctx->status;
+  wrap w;
+  ko_evaluator wev;
+  task_wrap(S, T, S->evs[worker], &w, &wev);
+  ko_rundb *db = NULL;
+  if (ko_rundb_open(S->opt->db_path, &db, ctx)) return ctx->status;
+  ko_status s = KO_OK;
+  size_t n_subs = ko_problem_n_subs(p);
+  double best = INFINITY;
+  for (size_t c = 0; c < n_subs && !s; c++) {
+    ko_opt_run_options ro;
+    memset(&ro, 0, sizeof ro);
+    ro.sub = c;
+    ro.x0 = T->x0;
+    ro.seed = p->alg.seed;
+    ro.run_id = T->run_id;
+    ro.db = db;
+    ro.stop = S->opt->stop;
+    ko_opt_result r;
+    s = ko_opt_run_sub(&T->q, &wev, &ro, &r, ctx);
+    if (s == KO_ERR_SOLVER || s == KO_ERR_NOT_CONVERGED) {
+      /* NLopt gave up on this sub-problem: recorded, the sweep goes on
+       * (its evaluations are in the database and join the front) */
+      ko_ctx_format(ctx, T->message, sizeof T->message);
+      ko_ctx_clear(ctx);
+      T->failed = 1;
+      s = KO_OK;
+      ko_opt_result_free(&r);
+      continue;
+    }
+    if (s) {
+      ko_opt_result_free(&r);
+      break;
+    }
+    const ko_opt_point *b = r.have_snapped && r.snapped.valid ? &r.snapped : &r.best;
+    if (b->valid && T->spec.sense * b->objective < best) {
+      best = T->spec.sense * b->objective;
+      T->have_best = 1;
+      memcpy(T->best_x, b->x, sizeof(double) * p->n_vars);
+      for (int j = 0; j < S->m; j++) T->best_fmin[j] = S->senses[j] * b->metrics[S->metric[j]];
+    }
+    char label[256];
+    ko_problem_sub_label(p, c, label, sizeof label);
+    ko_sub_record sr;
+    memset(&sr, 0, sizeof sr);
+    sr.sub = c;
+    sr.label = label;
+    sr.seed = p->alg.seed;
+    sr.nlopt_code = r.nlopt_code;
+    sr.status = r.interrupted ? "interrupted" : "done";
+    sr.best_seq = b->valid ? b->seq : -1;
+    sr.best_objective = b->objective;
+    sr.best_x = b->x;
+    sr.n = p->n_vars;
+    sr.n_evals = r.n_evals;
+    s = ko_rundb_put_sub(db, T->run_id, &sr, ctx);
+    T->n_evals += r.n_evals;
+    if (r.interrupted) T->interrupted = 1;
+    ko_opt_result_free(&r);
+    if (T->interrupted) break;
+  }
+  if (!s) s = ko_rundb_end_run(db, T->run_id, T->interrupted ? "interrupted" : "done", ctx);
+  ko_rundb_close(&db);
+  T->status = s;
+  pthread_mutex_lock(&S->lock);
+  S->done++;
+  report(S, T->k);
+  pthread_mutex_unlock(&S->lock);
+  return s;
+}
+
+/* Runs the tasks in S->list[0..n) on the pool, after creating their run
+ * rows in order (deterministic run ids) and their pareto_subproblems rows. */
+static ko_status run_phase(sweep *S, sqlite3 *sdb, ko_rundb *rdb, size_t n, ko_ctx *ctx) {
+  const ko_problem *p = S->p;
+  for (size_t i = 0; i < n; i++) {
+    sub_task *T = &S->tasks[S->list[i]];
+    task_setup(S, T);
+    if (!T->cnames && task_names(S, T, S->evs[0], ctx)) return ctx->status;
+    wrap w;
+    ko_evaluator wev;
+    task_wrap(S, T, S->evs[0], &w, &wev);
+    int resumed = 0;
+    if (ko_rundb_begin_run(rdb, &T->q, &wev, &T->run_id, &resumed, ctx)) return ctx->status;
+    char *je = json_vec(T->eps, (size_t)T->n_eps);
+    char *jx = T->x0 ? json_vec(T->x0, p->n_vars) : NULL;
+    sqlite3_stmt *q = NULL;
+    ko_status s = KO_OK;
+    if (sqlite3_prepare_v2(sdb,
+                           "INSERT OR REPLACE INTO pareto_subproblems (sweep_id, k, kind, "
+                           "objective, eps, x0, run_id, status) VALUES (?,?,?,?,?,?,?,'running')",
+                           -1, &q, NULL) != SQLITE_OK) {
+      s = ko_fail(ctx, KO_ERR_IO, "run database %s: %s", S->opt->db_path, sqlite3_errmsg(sdb));
+    } else {
+      sqlite3_bind_int64(q, 1, S->sweep_id);
+      sqlite3_bind_int64(q, 2, (sqlite3_int64)T->k);
+      sqlite3_bind_text(q, 3, T->k < (size_t)S->m ? "anchor" : T->k < 2 * (size_t)S->m ? "lex" : "eps",
+                        -1, SQLITE_STATIC);
+      sqlite3_bind_text(q, 4, S->names[T->primary], -1, SQLITE_TRANSIENT);
+      sqlite3_bind_text(q, 5, je ? je : "[]", -1, SQLITE_TRANSIENT);
+      if (jx) sqlite3_bind_text(q, 6, jx, -1, SQLITE_TRANSIENT);
+      sqlite3_bind_int64(q, 7, T->run_id);
+      if (sqlite3_step(q) != SQLITE_DONE)
+        s = ko_fail(ctx, KO_ERR_IO, "run database %s: %s", S->opt->db_path, sqlite3_errmsg(sdb));
+    }
+    sqlite3_finalize(q);
+    free(je);
+    free(jx);
+    if (s) return s;
+  }
+  ko_parallel_options po = {S->opt->n_threads, 1, 0, NULL};
+  ko_status *st = ko_calloc(ctx, n ? n : 1, sizeof *st);
+  if (!st) return ctx->status;
+  ko_ctx pc;
+  ko_ctx_init(&pc);
+  ko_status s = ko_parallel_run(n, run_task, S, &po, st, &pc);
+  ko_free(st);
+  /* status rows */
+  for (size_t i = 0; i < n; i++) {
+    sub_task *T = &S->tasks[S->list[i]];
+    char sql[256];
+    snprintf(sql, sizeof sql,
+             "UPDATE pareto_subproblems SET status = '%s' WHERE sweep_id = %lld AND k = %zu",
+             T->status || T->failed ? "failed" : T->interrupted ? "interrupted" : "done",
+             S->sweep_id, T->k);
+    sweep_exec(sdb, sql, S->opt->db_path, ctx);
+  }
+  if (s && s != KO_ERR_INTERRUPTED) {
+    /* a sub-problem that could not run at all (bad database, out of memory)
+     * stops the sweep; candidates that fail inside a run do not get here */
+    ko_fail_at(ctx, s, pc.file[0] ? pc.file : NULL, pc.line, pc.column,
+               pc.key[0] ? pc.key : NULL, "%s", pc.message);
+    return s;
+  }
+  return KO_OK;
+}
+
+static ko_status begin_sweep(sweep *S, sqlite3 *sdb, ko_ctx *ctx) {
+  const ko_problem *p = S->p;
+  char settings[1024], key[65];
+  snprintf(settings, sizeof settings, "%s|pareto|alg=%d|local=%d|maxeval=%ld|seed=%lu|n_eps=%zu",
+           p->inputs_hash, p->alg.algorithm, p->alg.local_algorithm, p->alg.maxeval,
+           p->alg.seed, S->n_eps);
+  ko_sha256_hex(settings, strlen(settings), key);
+  json_t *jn = json_array(), *js = json_array();
+  for (int j = 0; j < S->m; j++) {
+    json_array_append_new(jn, json_string(S->names[j]));
+    json_array_append_new(js, json_integer(S->senses[j]));
+  }
+  char *tn = json_dumps(jn, JSON_COMPACT), *ts = json_dumps(js, JSON_COMPACT);
+  json_decref(jn);
+  json_decref(js);
+  sqlite3_stmt *q = NULL;
+  ko_status s = KO_OK;
+  if (sqlite3_prepare_v2(sdb,
+                         "INSERT OR IGNORE INTO pareto_sweeps (sweep_key, problem_path, "
+                         "objectives, senses, n_base_constraints, n_eps, status, started) VALUES "
+                         "(?,?,?,?,?,?,'running',strftime('%Y-%m-%dT%H:%M:%fZ','now'))",
+                         -1, &q, NULL) != SQLITE_OK) {
+    s = ko_fail(ctx, KO_ERR_IO, "run database %s: %s", S->opt->db_path, sqlite3_errmsg(sdb));
+    goto out;
+  }
+  sqlite3_bind_text(q, 1, key, -1, SQLITE_TRANSIENT);
+  sqlite3_bind_text(q, 2, p->path, -1, SQLITE_TRANSIENT);
+  sqlite3_bind_text(q, 3, tn, -1, SQLITE_TRANSIENT);
+  sqlite3_bind_text(q, 4, ts, -1, SQLITE_TRANSIENT);
+  sqlite3_bind_int64(q, 5, (sqlite3_int64)S->nb);
+  sqlite3_bind_int64(q, 6, (sqlite3_int64)S->n_eps);
+  if (sqlite3_step(q) != SQLITE_DONE)
+    s = ko_fail(ctx, KO_ERR_IO, "run database %s: %s", S->opt->db_path, sqlite3_errmsg(sdb));
+  sqlite3_finalize(q);
+  q = NULL;
+  if (s) goto out;
+  if (sqlite3_prepare_v2(sdb, "SELECT id FROM pareto_sweeps WHERE sweep_key = ?", -1, &q, NULL) !=
+          SQLITE_OK ||
+      (sqlite3_bind_text(q, 1, key, -1, SQLITE_TRANSIENT), sqlite3_step(q) != SQLITE_ROW)) {
+    s = ko_fail(ctx, KO_ERR_IO, "run database %s: %s", S->opt->db_path, sqlite3_errmsg(sdb));
+    goto out;
+  }
+  S->sweep_id = sqlite3_column_int64(q, 0);
+out:
+  sqlite3_finalize(q);
+  free(tn);
+  free(ts);
+  return s;
+}
+
+/* Warm start of an epsilon point: the best (objective 1) design among the
+ * anchors' front that satisfies every bound; else the anchor of objective 2. */
+static void warm_start(sweep *S, const ko_pareto_front *AF, sub_task *T) {
+  const ko_pareto_design *pick = NULL;
+  double best = INFINITY;
+  for (size_t i = 0; AF && i < AF->n; i++) {
+    const ko_pareto_design *d = &AF->designs[i];
+    int ok = 1;
+    for (int j = 0; j < T->n_eps; j++)
+      if (!(S->senses[T->con_obj[j]] * d->f[T->con_obj[j]] <= T->eps[j])) ok = 0;
+    double f1 = S->senses[0] * d->f[0];
+    if (ok && f1 < best) {
+      best = f1;
+      pick = d;
+    }
+  }
+  const double *x = pick ? pick->x : S->tasks[S->m + 1].best_x;
+  memcpy(T->x0, x, sizeof(double) * S->p->n_vars);
+}
+
+ko_status ko_pareto_sweep_run(const ko_problem *p, const ko_pareto_sweep_options *opt,
+                              ko_pareto_sweep_result *out, ko_ctx *ctx) {
+  memset(out, 0, sizeof *out);
+  out->mpi_size = 1;
+  int m = (int)p->n_objectives;
+  if (m < 2 || m > KO_PARETO_MAX_OBJ)
+    return ko_fail(ctx, KO_ERR_INPUT, "a Pareto sweep needs 2 or 3 objectives; %s has %d",
+                   p->path, m);
+  if (!opt->db_path || !opt->make_evaluator)
+    return ko_fail(ctx, KO_ERR_USAGE, "a Pareto sweep needs a database and an evaluator");
+  sweep S;
+  memset(&S, 0, sizeof S);
+  S.p = p;
+  S.opt = opt;
+  S.m = m;
+  S.n_eps = opt->n_eps ? opt->n_eps : 10;
+  S.t0 = ko_seconds();
+  S.n_tasks = ko_pareto_n_subproblems(m, S.n_eps);
+  out->m = m;
+  out->n_subproblems = S.n_tasks;
+  if (opt->subproblem >= (long)S.n_tasks)
+    return ko_fail(ctx, KO_ERR_USAGE, "sub-problem %ld of a sweep with %zu (0..%zu)",
+                   opt->subproblem, S.n_tasks, S.n_tasks - 1);
+  int rank = 0, size = 1;
+  if (opt->mpi && ko_mpi_init(&rank, &size, ctx)) return ctx->status;
+  out->mpi_rank = rank;
+  out->mpi_size = size;
+  /* each rank writes its own database; rank 0 merges them at the end */
+  char dbp[KO_OPT_PATH_MAX + 32];
+  if (rank == 0) snprintf(dbp, sizeof dbp, "%s", opt->db_path);
+  else snprintf(dbp, sizeof dbp, "%s.rank%d", opt->db_path, rank);
+  ko_pareto_sweep_options myopt = *opt;
+  myopt.db_path = dbp;
+  if (rank != 0) myopt.progress = NULL;
+  S.opt = &myopt;
+
+  ko_status s = KO_OK;
+  ko_rundb *rdb = NULL;
+  sqlite3 *sdb = NULL;
+  ko_pareto_front *AF = NULL;
+  int lock_init = 0;
+  S.n_workers = opt->n_threads > 0 ? opt->n_threads : 1;
+  S.evs = ko_calloc(ctx, (size_t)S.n_workers, sizeof *S.evs);
+  S.tasks = ko_calloc(ctx, S.n_tasks, sizeof *S.tasks);
+  S.list = ko_calloc(ctx, S.n_tasks, sizeof *S.list);
+  if (!S.evs || !S.tasks || !S.list) {
+    s = ctx->status;
+    goto done;
+  }
+  pthread_mutex_init(&S.lock, NULL);
+  lock_init = 1;
+  for (size_t k = 0; k < S.n_tasks; k++) {
+    S.tasks[k].k = k;
+    S.tasks[k].best_x = ko_calloc(ctx, p->n_vars ? p->n_vars : 1, sizeof(double));
+    if (!S.tasks[k].best_x) {
+      s = ctx->status;
+      goto done;
+    }
+  }
+  if ((s = opt->make_evaluator(p, &S.evs[0], ctx))) goto done;
+  S.nb = S.evs[0]->n_constraints;
+  for (int j = 0; j < m; j++) {
+    ko_pareto_objective_metric(p, (size_t)j, S.names[j], sizeof S.names[j]);
+    S.senses[j] = p->objectives[j].sense;
+    int found = -1;
+    for (size_t i = 0; i < S.evs[0]->n_metrics; i++)
+      if (!strcmp(S.evs[0]->metric_names[i], S.names[j])) found = (int)i;
+    if (found < 0) {
+      const ko_src_pos *w = &p->objectives[j].where;
+      s = ko_fail_at(ctx, KO_ERR_INPUT, w->file[0] ? w->file : p->path, w->line, w->column,
+                     w->key[0] ? w->key : NULL,
+                     "objective '%s' is not a metric of the %s evaluator", S.names[j],
+                     S.evs[0]->ops->name);
+      goto done;
+    }
+    S.metric[j] = (size_t)found;
+  }
+  if ((s = ko_rundb_open(dbp, &rdb, ctx))) goto done;
+  if (sqlite3_open_v2(dbp, &sdb, SQLITE_OPEN_READWRITE, NULL) != SQLITE_OK) {
+    s = ko_fail(ctx, KO_ERR_IO, "run database %s: cannot open", dbp);
+    goto done;
+  }
+  sqlite3_busy_timeout(sdb, 10000);
+  if ((s = sweep_exec(sdb, "PRAGMA journal_mode=WAL", dbp, ctx))) goto done;
+  if ((s = sweep_exec(sdb, ko_pareto_schema, dbp, ctx))) goto done;
+  if ((s = begin_sweep(&S, sdb, ctx))) goto done;
+  out->sweep_id = S.sweep_id;
+
+  /* phase 1: anchors (every rank runs them: they are deterministic, the
+   * copies are identical and the merge keeps one) */
+  S.total = rank == 0 && opt->subproblem < 0 ? S.n_tasks : 2 * (size_t)m;
+  for (int j = 0; j < m; j++) {
+    S.tasks[j].primary = j;
+    S.list[j] = (size_t)j;
+  }
+  if ((s = run_phase(&S, sdb, rdb, (size_t)m, ctx))) goto done;
+  for (int j = 0; j < m; j++) {
+    out->n_run++;
+    if (S.tasks[j].interrupted) out->interrupted = 1;
+  }
+  if (out->interrupted) goto finish;
+  for (int j = 0; j < m; j++)
+    if (!S.tasks[j].have_best) {
+      s = ko_fail(ctx, KO_ERR_INFEASIBLE,
+                  "the single-objective run on %s found no feasible design, so the sweep has "
+                  "no ideal point",
+                  S.names[j]);
+      goto done;
+    }
+  /* phase 1b: lexicographic anchors.  An objective that ignores some
+   * variables (frame mass and the set-up, say) leaves them anywhere, so
+   * the payoff table of plain anchors overstates the nadir.  Anchor j is
+   * therefore refined: minimise objective j+1 (mod m) subject to objective
+   * j within 1e-6 of the payoff spread of its optimum, from that optimum. */
+  for (int j = 0; j < m; j++) {
+    sub_task *T = &S.tasks[m + j];
+    double spread = 0;
+    for (int i = 0; i < m; i++)
+      spread = fmax(spread, fabs(S.tasks[i].best_fmin[j] - S.tasks[j].best_fmin[j]));
+    if (!(spread > 0)) spread = fmax(fabs(S.tasks[j].best_fmin[j]), 1.0);
+    T->primary = (j + 1) % m;
+    T->n_eps = 1;
+    T->con_obj[0] = j;
+    T->scale[0] = spread;
+    T->eps[0] = S.tasks[j].best_fmin[j] + 1e-6 * spread;
+    T->x0 = ko_calloc(ctx, p->n_vars ? p->n_vars : 1, sizeof(double));
+    if (!T->x0) {
+      s = ctx->status;
+      goto done;
+    }
+    memcpy(T->x0, S.tasks[j].best_x, sizeof(double) * p->n_vars);
+    S.list[j] = (size_t)(m + j);
+  }
+  if ((s = run_phase(&S, sdb, rdb, (size_t)m, ctx))) goto done;
+  for (int j = 0; j < m; j++) {
+    out->n_run++;
+    if (S.tasks[m + j].interrupted) out->interrupted = 1;
+  }
+  if (out->interrupted) goto finish;
+  /* ideal and the payoff-table nadir (min-form) over all 2m anchors; a
+   * refinement that found nothing feasible leaves its plain anchor */
+  for (int j = 0; j < m; j++) {
+    S.ideal[j] = INFINITY;
+    S.nadir[j] = -INFINITY;
+    for (int i = 0; i < m; i++) {
+      const sub_task *A = S.tasks[m + i].have_best ? &S.tasks[m + i] : &S.tasks[i];
+      S.ideal[j] = fmin(S.ideal[j], fmin(A->best_fmin[j], S.tasks[i].best_fmin[j]));
+      S.nadir[j] = fmax(S.nadir[j], A->best_fmin[j]);
+    }
+    S.ideal[j] = fmin(S.ideal[j], S.tasks[j].best_fmin[j]);
+  }
+  S.have_ref = 1;
+  memcpy(out->ideal, S.ideal, sizeof S.ideal);
+  memcpy(out->nadir, S.nadir, sizeof S.nadir);
+  {
+    char *ji = json_vec(S.ideal, (size_t)m), *jn = json_vec(S.nadir, (size_t)m);
+    char *sql = sqlite3_mprintf("UPDATE pareto_sweeps SET ideal = %Q, nadir = %Q WHERE id = %lld",
+                                ji, jn, S.sweep_id);
+    s = sweep_exec(sdb, sql, dbp, ctx);
+    sqlite3_free(sql);
+    free(ji);
+    free(jn);
+    if (s) goto done;
+  }
+  {
+    long long anchor_runs[2 * KO_PARETO_MAX_OBJ];
+    for (int j = 0; j < 2 * m; j++) anchor_runs[j] = S.tasks[j].run_id;
+    if ((s = ko_pareto_front_read(sdb, dbp, anchor_runs, 2 * (size_t)m, -1,
+                                  (const char(*)[64])S.names, S.senses, m, p->constraint_tol,
+                                  S.ideal, S.nadir, &AF, ctx)))
+      goto done;
+  }
+
+  /* phase 2: the epsilon points of this process */
+  size_t n2 = 0;
+  for (size_t k = 2 * (size_t)m; k < S.n_tasks; k++) {
+    if (opt->subproblem >= 0 && (long)k != opt->subproblem) continue;
+    if (opt->subproblem < 0 && ko_parallel_owner(k - 2 * (size_t)m, size) != rank) continue;
+    sub_task *T = &S.tasks[k];
+    T->primary = 0;
+    T->n_eps = m - 1;
+    size_t i = k - 2 * (size_t)m;
+    size_t idx[2] = {m == 2 ? i : i / S.n_eps, i % S.n_eps};
+    int degenerate = 0;
+    for (int j = 1; j < m; j++) {
+      double a = S.ideal[j], b = S.nadir[j];
+      if (!(b > a)) degenerate = 1;
+      T->eps[j - 1] = a + (b - a) * (double)(idx[j - 1] + 1) / (double)(S.n_eps + 1);
+      T->con_obj[j - 1] = j;
+      T->scale[j - 1] = b > a ? b - a : 1;
+    }
+    if (degenerate) continue; /* objectives do not conflict: the anchors are the front */
+    T->x0 = ko_calloc(ctx, p->n_vars ? p->n_vars : 1, sizeof(double));
+    if (!T->x0) {
+      s = ctx->status;
+      goto done;
+    }
+    warm_start(&S, AF, T);
+    S.list[n2++] = k;
+  }
+  if ((s = run_phase(&S, sdb, rdb, n2, ctx))) goto done;
+  for (size_t i = 0; i < n2; i++) {
+    out->n_run++;
+    if (S.tasks[S.list[i]].interrupted) out->interrupted = 1;
+  }
+
+finish:
+  sweep_exec(sdb, out->interrupted ? "UPDATE pareto_sweeps SET status = 'interrupted'"
+                                   : "UPDATE pareto_sweeps SET status = 'done', ended = "
+                                     "strftime('%Y-%m-%dT%H:%M:%fZ','now')",
+             dbp, ctx);
+  sqlite3_close(sdb);
+  sdb = NULL;
+  ko_rundb_close(&rdb);
+  if (opt->mpi && size > 1) {
+    /* everyone done, then rank 0 merges the ranks' databases */
+    long flags[1] = {out->interrupted};
+    if ((s = ko_mpi_allreduce_sum(flags, 1, ctx))) goto done;
+    out->interrupted = flags[0] > 0;
+    if (rank == 0) {
+      char **in = ko_calloc(ctx, (size_t)size, sizeof *in);
+      if (!in) {
+        s = ctx->status;
+        goto done;
+      }
+      for (int r = 1; r < size && !s; r++) {
+        in[r - 1] = ko_calloc(ctx, KO_OPT_PATH_MAX + 32, 1);
+        if (!in[r - 1]) s = ctx->status;
+        else snprintf(in[r - 1], KO_OPT_PATH_MAX + 32, "%s.rank%d", opt->db_path, r);
+      }
+      if (!s) s = ko_pareto_merge(opt->db_path, (const char *const *)in, (size_t)size - 1, NULL, ctx);
+      for (int r = 1; r < size; r++) {
+        if (!s && in[r - 1]) {
+          char side[KO_OPT_PATH_MAX + 48];
+          remove(in[r - 1]);
+          snprintf(side, sizeof side, "%s-wal", in[r - 1]);
+          remove(side);
+          snprintf(side, sizeof side, "%s-shm", in[r - 1]);
+          remove(side);
+        }
+        ko_free(in[r - 1]);
+      }
+      ko_free(in);
+    }
+    ko_status b = ko_mpi_barrier(ctx);
+    if (!s) s = b;
+    if (s) goto done;
+  }
+  if (rank == 0) {
+    ko_pareto_front *F = NULL;
+    if ((s = ko_pareto_front_load(opt->db_path, NULL, 0, p->constraint_tol, &F, ctx))) goto done;
+    out->front_size = F->n;
+    out->hypervolume = F->hypervolume;
+    ko_pareto_front_destroy(&F);
+  }
+
+done:
+  for (size_t k = 0; S.tasks && k < S.n_tasks; k++) {
+    ko_free(S.tasks[k].best_x);
+    ko_free(S.tasks[k].x0);
+    ko_free(S.tasks[k].cnames);
+    if (S.tasks[k].status || S.tasks[k].failed) out->n_failed++;
+  }
+  for (int w = 0; S.evs && w < S.n_workers; w++) ko_evaluator_destroy(&S.evs[w]);
+  ko_free(S.evs);
+  ko_free(S.tasks);
+  ko_free(S.list);
+  ko_pareto_front_destroy(&AF);
+  if (sdb) sqlite3_close(sdb);
+  ko_rundb_close(&rdb);
+  if (lock_init) pthread_mutex_destroy(&S.lock);
+  out->wall_s = ko_seconds() - S.t0;
+  return s;
+}
