@@ -92,10 +92,9 @@ ko_status ko_cli_load_frame_opts(const char *path, const struct ko_io_frame_opti
                                  ko_frame **out, ko_ctx *ctx) {
   *out = NULL;
   if (has_suffix(path, ".bdf") || has_suffix(path, ".dat")) {
-    /* Nastran bulk data: dispatch to ko_io_read_bdf(path, out, ctx) here once
-     * src/io has it (another engineer's reader). */
-    return ko_fail_at(ctx, KO_ERR_INPUT, path, 0, 0, NULL,
-                      "Nastran bulk-data frames are not supported yet");
+    /* Nastran bulk data (src/io/bdf_read.c); it has its own mesh, so the
+     * element-length option does not apply. */
+    return ko_io_read_bdf(path, out, ctx);
   }
   return ko_io_read_frame_opts(path, opt, out, ctx);
 }
