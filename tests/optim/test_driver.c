@@ -126,7 +126,6 @@ static void test_failures(void) {
   opt.seed = 3;
   ko_opt_result r;
   KO_CHECK_OK(ko_opt_run_sub(p, ev, &opt, &r, &ctx), &ctx);
-  fprintf(stderr, "failures: %lld evals %lld failed code %d\n", r.n_evals, r.n_failed, r.nlopt_code);
   KO_CHECK(r.n_failed >= 1);
   KO_CHECK(r.best.valid);
   KO_CHECK_CLOSE(r.best.x[0], 0.3, 0, 1e-2);
@@ -237,7 +236,6 @@ static void test_database(void) {
   run_with_db(b, 0, &rb);
   /* same seed, same database content */
   char *da = dump_db(a), *db_ = dump_db(b);
-  fprintf(stderr, "db: %lld evals code %d int %d\n", ra.n_evals, ra.nlopt_code, ra.interrupted);
   KO_CHECK(strlen(da) > 1000);
   KO_CHECK(strcmp(da, db_) == 0);
   KO_CHECK(ra.n_evals == 400);
