@@ -1,0 +1,176 @@
+/* kartopt static FRAME [--case NAME] [--json]: solves a load case of a frame
+ * (the bench test, paper Table 2 and eq. 14): displacements of the measured
+ * points, K_T = F b^2 / dy, peak von Mises stress and where, reaction sum.
+ * Without --case, lists the frame's load cases. */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "cli/cli.h"
+#include "io/io.h"
+
+const char ko_cmd_static_summary[] =
+    "static load case (bench test): displacements, torsional stiffness, stresses";
+
+static const char usage[] =
+    "kartopt static FRAME [--case NAME] [--json] [--element-scale S]\n"
+    "  FRAME               frame file (.yaml)\n"
+    "  --case NAME         load case to solve (bench-left, bench-right, ...); without it,\n"
+    "                      the cases are listed\n"
+    "  --json              one JSON object on stdout\n"
+    "  --element-scale S   multiply the file's element length by S (0.5: 2x finer)";
+
+static json_t *vec3_json(const double v[3], double scale) {
+  json_t *a = json_array();
+  for (int k = 0; k < 3; k++) json_array_append_new(a, json_real(v[k] * scale));
+  return a;
+}
+
+static int list_cases(const ko_frame *f, int as_json) {
+  if (as_json) {
+    json_t *o = json_object(), *a = json_array();
+    for (size_t i = 0; i < f->n_cases; i++) {
+      json_t *c = json_object();
+      json_object_set_new(c, "name", json_string(f->cases[i].name));
+      json_object_set_new(c, "supports", json_integer((json_int_t)f->cases[i].n_supports));
+      json_object_set_new(c, "loads", json_integer((json_int_t)f->cases[i].n_loads));
+      json_object_set_new(c, "torsion", json_boolean(f->cases[i].torsion_node >= 0));
+      json_array_append_new(a, c);
+    }
+    json_object_set_new(o, "frame", json_string(f->name));
+    json_object_set_new(o, "cases", a);
+    return ko_cli_print_json(o);
+  }
+  printf("frame %s: %zu load case%s (choose one with --case NAME)\n", f->name, f->n_cases,
+         f->n_cases == 1 ? "" : "s");
+  for (size_t i = 0; i < f->n_cases; i++)
+    printf("  %-16s %zu supports, %zu loads%s\n", f->cases[i].name, f->cases[i].n_supports,
+           f->cases[i].n_loads, f->cases[i].torsion_node >= 0 ? ", torsion test" : "");
+  return 0;
+}
+
+int ko_cmd_static(int argc, char **argv) {
+  const char *path = NULL, *case_name = NULL;
+  int as_json = 0;
+  ko_io_frame_options opt = {1.0};
+  for (int i = 1; i < argc; i++) {
+    if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
+      printf("usage: %s\n\n%s\n", usage, ko_cmd_static_summary);
+      return 0;
+    } else if (!strcmp(argv[i], "--json")) {
+      as_json = 1;
+    } else if (!strcmp(argv[i], "--case")) {
+      if (i + 1 >= argc) return ko_cli_usage_error("static", usage, "--case needs a name");
+      case_name = argv[++i];
+    } else if (!strcmp(argv[i], "--element-scale")) {
+      if (i + 1 >= argc || ko_cli_parse_double(argv[i + 1], &opt.element_length_scale) ||
+          !(opt.element_length_scale > 0))
+        return ko_cli_usage_error("static", usage, "--element-scale needs a positive number");
+      i++;
+    } else if (argv[i][0] == '-') {
+      return ko_cli_usage_error("static", usage, "unknown option '%s'", argv[i]);
+    } else if (path) {
+      return ko_cli_usage_error("static", usage, "one frame file only");
+    } else {
+      path = argv[i];
+    }
+  }
+  if (!path) return ko_cli_usage_error("static", usage, "a frame file is needed");
+
+  ko_ctx ctx;
+  ko_ctx_init(&ctx);
+  ko_frame *f = NULL;
+  if (ko_cli_load_frame_opts(path, &opt, &f, &ctx)) return ko_cli_fail("static", &ctx);
+  if (!case_name) {
+    int rc = list_cases(f, as_json);
+    ko_frame_destroy(&f);
+    return rc;
+  }
+  const ko_load_case *lc = ko_frame_find_case(f, case_name);
+  if (!lc) {
+    char names[512] = "";
+    size_t n = 0;
+    for (size_t i = 0; i < f->n_cases && n < sizeof names; i++) {
+      int w = snprintf(names + n, sizeof names - n, "%s%s", i ? ", " : "", f->cases[i].name);
+      if (w > 0) n += (size_t)w;
+    }
+    ko_fail_at(&ctx, KO_ERR_USAGE, path, 0, 0, "cases", "no load case '%s' (the file has: %s)",
+               case_name, f->n_cases ? names : "none");
+    ko_frame_destroy(&f);
+    return ko_cli_fail("static", &ctx);
+  }
+  ko_static_result *r = NULL;
+  double t0 = ko_seconds();
+  if (ko_static_solve(f, lc, &r, &ctx)) {
+    ko_frame_destroy(&f);
+    return ko_cli_fail("static", &ctx);
+  }
+  double seconds = ko_seconds() - t0;
+  double load = lc->torsion_node >= 0 ? r->torsion_load_N
+                                      : sqrt(r->load_sum_N[0] * r->load_sum_N[0] +
+                                             r->load_sum_N[1] * r->load_sum_N[1] +
+                                             r->load_sum_N[2] * r->load_sum_N[2]);
+  const char *member = "";
+  const char *group = "";
+  if (r->max_von_mises_element >= 0) {
+    const ko_element *el = &f->elements[r->max_von_mises_element];
+    if (el->member >= 0 && (size_t)el->member < f->n_members) member = f->members[el->member].name;
+    group = f->groups[el->group].name;
+  }
+  int rc;
+  if (as_json) {
+    json_t *o = json_object(), *pts = json_object();
+    json_object_set_new(o, "frame", json_string(f->name));
+    json_object_set_new(o, "case", json_string(lc->name));
+    json_object_set_new(o, "dofs", json_integer((json_int_t)r->n_free));
+    json_object_set_new(o, "load_N", json_real(load));
+    json_object_set_new(o, "load_sum_N", vec3_json(r->load_sum_N, 1.0));
+    for (size_t k = 0; k < lc->n_measure; k++) {
+      const double *u = r->u_full + 6 * (size_t)lc->measure[k];
+      json_t *p = json_object();
+      json_object_set_new(p, "node", json_integer(lc->measure[k]));
+      json_object_set_new(p, "dx_mm", json_real(u[0] / KO_MM));
+      json_object_set_new(p, "dy_mm", json_real(u[1] / KO_MM));
+      json_object_set_new(p, "dz_mm", json_real(u[2] / KO_MM));
+      json_object_set_new(pts, lc->measure_names[k], p);
+    }
+    json_object_set_new(o, "points", pts);
+    if (lc->torsion_node >= 0) {
+      json_object_set_new(o, "lever_arm_mm", json_real(lc->lever_arm_m / KO_MM));
+      json_object_set_new(o, "loaded_point_dz_mm", json_real(r->torsion_dz_m / KO_MM));
+      json_object_set_new(o, "torsional_stiffness_Nmm_per_deg",
+                          json_real(r->torsional_stiffness_Nmm_per_deg));
+    } else {
+      json_object_set_new(o, "torsional_stiffness_Nmm_per_deg", json_null());
+    }
+    json_object_set_new(o, "max_von_mises_MPa", json_real(r->max_von_mises_Pa / KO_MPA));
+    json_object_set_new(o, "max_von_mises_member", json_string(member));
+    json_object_set_new(o, "max_von_mises_group", json_string(group));
+    json_object_set_new(o, "max_von_mises_element", json_integer(r->max_von_mises_element));
+    json_object_set_new(o, "reaction_sum_N", vec3_json(r->reaction_sum_N, 1.0));
+    json_object_set_new(o, "seconds", json_real(seconds));
+    rc = ko_cli_print_json(o);
+  } else {
+    printf("frame %s, case %s: %zu free DOFs, solved in %.3f s\n", f->name, lc->name, r->n_free,
+           seconds);
+    printf("  load %.4g N; sum of loads (%.4g, %.4g, %.4g) N, of reactions (%.4g, %.4g, %.4g) N\n",
+           load, r->load_sum_N[0], r->load_sum_N[1], r->load_sum_N[2], r->reaction_sum_N[0],
+           r->reaction_sum_N[1], r->reaction_sum_N[2]);
+    for (size_t k = 0; k < lc->n_measure; k++) {
+      const double *u = r->u_full + 6 * (size_t)lc->measure[k];
+      printf("  %-12s dz = %9.4f mm   (dx %8.4f, dy %8.4f)\n", lc->measure_names[k],
+             u[2] / KO_MM, u[0] / KO_MM, u[1] / KO_MM);
+    }
+    if (lc->torsion_node >= 0)
+      printf("  torsional stiffness K_T = F b^2 / dy = %.4g N * (%.1f mm)^2 / %.4f mm = %.0f N mm/deg\n",
+             r->torsion_load_N, lc->lever_arm_m / KO_MM, r->torsion_dz_m / KO_MM,
+             r->torsional_stiffness_Nmm_per_deg);
+    printf("  peak von Mises stress %.2f MPa in member %s (group %s, element %ld)\n",
+           r->max_von_mises_Pa / KO_MPA, member[0] ? member : "?", group,
+           r->max_von_mises_element);
+    rc = 0;
+  }
+  ko_static_result_destroy(&r);
+  ko_frame_destroy(&f);
+  return rc;
+}
