@@ -106,6 +106,7 @@ int ko_cmd_check(int argc, char **argv) {
     json_object_set_new(o, "frame_mass_kg", json_real(total));
     json_object_set_new(o, "lumped_mass_kg", json_real(lumped));
     for (int w = 0; w < KO_NWHEELS; w++) {
+      if (f->hub[w] < 0) { json_object_set_new(hubs, wheel_names[w], json_null()); continue; }
       json_t *jp = json_array();
       for (int k = 0; k < 3; k++) json_array_append_new(jp, json_real(f->xyz[f->hub[w]][k] / KO_MM));
       json_object_set_new(hubs, wheel_names[w], jp);
@@ -160,6 +161,10 @@ int ko_cmd_check(int argc, char **argv) {
     printf("    %-16s %8.3f kg   (lumped masses %.3f kg)\n", "frame total", total, lumped);
     printf("  hubs:");
     for (int w = 0; w < KO_NWHEELS; w++) {
+      if (f->hub[w] < 0) {
+        printf(" %s not defined%s", wheel_names[w], w + 1 < KO_NWHEELS ? "," : "\n");
+        continue;
+      }
       const double *x = f->xyz[f->hub[w]];
       printf(" %s (%.1f, %.1f, %.1f) mm%s", wheel_names[w], x[0] / KO_MM, x[1] / KO_MM,
              x[2] / KO_MM, w + 1 < KO_NWHEELS ? "," : "\n");
