@@ -288,7 +288,7 @@ typedef struct ko_metrics {
                                      * <= max_sideslip, exit gate reached */
   size_t n_runs;                    /* simulations made (bisection) */
   /* circle */
-  double understeer_gradient_rad_per_m_s2; /* d delta / d a_y (fit) */
+  double understeer_gradient_rad_per_m_s2; /* d(delta - L/rho)/d a_y (fit) */
   double max_lateral_accel_g;              /* circle: held on the circle */
   /* algebraic loop */
   double mean_loop_iterations;
@@ -343,5 +343,34 @@ void ko_corner_path_point(const ko_corner_path *p, double s_m, double xy_m[2],
 void ko_corner_path_project(const ko_corner_path *p, const double xy_m[2], double *s_m,
                             double *offset_m);
 double ko_corner_path_length(const ko_corner_path *p);
+
+/* ===== Linear bicycle model: the analytic reference (paper Fig. 17) ======
+ * Owner: the lead (bicycle.c).  Single-track model at constant speed u with
+ * linear tires (Genta, Motor Vehicle Dynamics, 1997, ch. 5; Milliken &
+ * Milliken 1995, ch. 5): states x = (v_y, r),
+ *   m (v_y' + u r) = F_yf + F_yr,   I_z r' = a F_yf - b F_yr,
+ *   F_yf = C_f (delta - (v_y + a r)/u),   F_yr = -C_r (v_y - b r)/u,
+ * so x' = A x + B delta.  a, b: CG to front and rear axle (m); C_f, C_r:
+ * axle cornering stiffnesses (N/rad). */
+typedef struct ko_bicycle {
+  double m_kg, Iz_kg_m2, a_m, b_m, Cf_N_per_rad, Cr_N_per_rad, u_m_per_s;
+} ko_bicycle;
+
+/* The bicycle model of vehicle v at speed u: static axle loads from the CG
+ * position, axle cornering stiffness -dF_y/dalpha at zero slip of each tire
+ * model at its static load (central difference on ko_tire_forces, 1e-5 rad). */
+void ko_bicycle_from_vehicle(const ko_vehicle *v, double u_m_per_s, ko_bicycle *out);
+void ko_bicycle_matrices(const ko_bicycle *bm, double A[2][2], double B[2]);
+/* Steady-state yaw-rate gain r/delta (1/s): u / (L + K u^2), K the
+ * understeer coefficient m (b C_r - a C_f) / (L C_f C_r). */
+double ko_bicycle_yaw_gain(const ko_bicycle *bm);
+/* Exact response to delta(t) = amp sin(2 pi (t - t0)/period) for t >= t0 (0
+ * before), from rest: forced part Im[(i w I - A)^-1 B amp e^{i w (t - t0)}]
+ * plus the free part e^{A (t - t0)} x_h0 cancelling it at t0 (2x2 matrix
+ * exponential in closed form).  Writes yaw rate r (rad/s) and lateral
+ * acceleration a_y = v_y' + u r (m/s^2) at the n times t. */
+void ko_bicycle_sine_response(const ko_bicycle *bm, double amp_rad, double period_s,
+                              double t0_s, const double *t_s, size_t n, double *r_out,
+                              double *ay_out);
 
 #endif
