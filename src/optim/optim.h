@@ -252,6 +252,38 @@ void ko_evaluator_destroy(ko_evaluator **ev);
 ko_status ko_analytic_evaluator_create(const ko_problem *p, ko_evaluator **out,
                                        ko_ctx *ctx);
 
+/* The kart evaluator (src/optim/kart_eval.c, docs/optimisation.md): the
+ * inputs read by src/io, borrowed (copied where kept).  Checks the groups
+ * the variables and switches name (unknown group, not a tube, not optional:
+ * KO_ERR_INPUT at the variable's file position), the load cases of stress
+ * constraints and that corner_time has a corner maneuver first.  p must
+ * outlive the evaluator.  Constraint values, all g <= 0 when met:
+ * frame_mass (m - max)/max; stress:CASE (sigma_vM,max - max)/max;
+ * torsional_stiffness_min/max (K_min - K)/K_min, (K - K_max)/K_max;
+ * wheels_down:PHASE lift time / phase time when lifted, else -(min wheel
+ * load)/(m g/4); no_rollover -1 (a rollover fails the candidate). */
+struct ko_frame;
+struct ko_vehicle;
+struct ko_maneuver;
+typedef struct ko_kart_inputs {
+  const struct ko_frame *frame;        /* the base frame */
+  const struct ko_vehicle *vehicle;    /* its vehicle data */
+  const struct ko_maneuver *maneuvers; /* [n_maneuvers]; the first gives the objective */
+  size_t n_maneuvers;
+} ko_kart_inputs;
+ko_status ko_kart_evaluator_create(const ko_problem *p, const ko_kart_inputs *in,
+                                   ko_evaluator **out, ko_ctx *ctx);
+
+/* Wall time per stage summed over the evaluations (benchmarks). */
+typedef struct ko_kart_timing {
+  long long n_evals;    /* evaluator calls */
+  long long n_symbolic; /* condenser (pattern + symbolic analysis) builds */
+  double condense_s;    /* assembly + factorisation + four solves (+ symbolic builds) */
+  double static_s;      /* static load cases of stress constraints */
+  double simulate_s;    /* maneuver simulations */
+} ko_kart_timing;
+ko_status ko_kart_evaluator_timing(const ko_evaluator *ev, ko_kart_timing *out, ko_ctx *ctx);
+
 /* ===== The run database (SQLite; schema in docs/run-database.md) ======== */
 typedef struct ko_rundb ko_rundb;
 

@@ -1,0 +1,445 @@
+/* The kart evaluator: a candidate design -> group sections in a working copy
+ * of the frame -> hub compliance by static condensation (ko_condenser_run,
+ * symbolic analysis reused; one condenser per presence combination, since
+ * switching a group off removes DOFs) -> the maneuver(s) simulated with the
+ * new compliance -> objective, constraints and metrics (docs/optimisation.md).
+ * A candidate that fails (mechanism, rollover, solver failure, non-finite
+ * result) is reported in out->status with the reason, not as an error. */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "fem/fem.h"
+#include "optim/optim.h"
+#include "vehicle/vehicle.h"
+
+/* N m/rad per N mm/deg */
+#define NMM_PER_DEG (1e-3 / KO_DEG)
+
+enum {
+  M_CORNER_TIME, M_CORNER_SPEED, M_INNER_LIFT_TIME, M_INNER_LIFT_MAX, M_INNER_MIN_LOAD,
+  M_PEAK_AY, M_LIFT_NOT_CORNERING, M_FRAME_MASS, M_KT, M_TWIST,
+  M_C11, M_C12, M_C13, M_C14, M_C22, M_C23, M_C24, M_C33, M_C34, M_C44, M_FIXED
+};
+static const char *const fixed_metrics[M_FIXED] = {
+    "corner_time_s", "corner_speed_m_per_s", "inner_rear_lift_time_s", "inner_rear_max_lift_m",
+    "inner_rear_min_load_N", "peak_lateral_accel_m_per_s2", "lift_time_not_cornering_s",
+    "frame_mass_kg", "torsional_stiffness_Nmm_per_deg", "twist_stiffness_N_per_m",
+    "C11_m_per_N", "C12_m_per_N", "C13_m_per_N", "C14_m_per_N", "C22_m_per_N",
+    "C23_m_per_N", "C24_m_per_N", "C33_m_per_N", "C34_m_per_N", "C44_m_per_N"};
+
+typedef struct kart {
+  const ko_problem *p; /* borrowed: outlives the evaluator */
+  ko_frame *work;
+  ko_vehicle veh;
+  ko_maneuver *man;
+  size_t n_man;
+  int *var_group;  /* frame group of each variable */
+  int *sw_group;   /* frame group of each switch */
+  size_t *con_first; /* first constraint slot of each constraint spec */
+  ko_condenser *cond;
+  size_t cond_sub; /* sub-problem the condenser was built for */
+  ko_sim *sim;
+  double *group_mass;
+  size_t n_con, n_met;
+  char (*names)[KO_OPT_NAME_MAX]; /* constraint names, then metric names */
+  const char **con_ptrs, **met_ptrs;
+  ko_kart_timing timing;
+} kart;
+
+static void destroy(void *self) {
+  kart *k = self;
+  if (!k) return;
+  ko_condenser_destroy(&k->cond);
+  ko_sim_destroy(&k->sim);
+  ko_frame_destroy(&k->work);
+  ko_free(k->man);
+  ko_free(k->var_group);
+  ko_free(k->sw_group);
+  ko_free(k->con_first);
+  ko_free(k->group_mass);
+  ko_free(k->names);
+  ko_free(k->con_ptrs);
+  ko_free(k->met_ptrs);
+  ko_free(k);
+}
+
+/* Applies design x of sub-problem sub to the working frame. */
+static void apply(kart *k, size_t sub, const double *x) {
+  const ko_problem *p = k->p;
+  for (size_t j = 0; j < p->n_switches; j++)
+    k->work->groups[k->sw_group[j]].present = ko_problem_sub_presence(p, sub, j);
+  for (size_t i = 0; i < p->n_vars; i++) {
+    ko_section *s = &k->work->groups[k->var_group[i]].section;
+    if (p->vars[i].kind == KO_VAR_OD)
+      s->od_m = x[i];
+    else
+      s->t_m = x[i];
+  }
+}
+
+static int phase_matches(const ko_phase_metrics *ph, const char *name) {
+  static const char *const roles[] = {"other", "braking", "cornering", "acceleration"};
+  if (!strcmp(ph->name, name)) return 1;
+  return (unsigned)ph->role < 4 && !strcmp(roles[ph->role], name);
+}
+
+/* Constraint value of "all four wheels down during phase name" in one run
+ * (docs/optimisation.md): lift time / phase duration when a wheel lifted
+ * (> 0, violated), else -(smallest wheel load)/(m g / 4) (< 0, margin).
+ * 1 when the phase is not in the run's metrics (not reached). */
+static double wheels_down_value(const kart *k, const ko_metrics *met, const char *name,
+                                int *found) {
+  double g = -HUGE_VAL;
+  *found = 0;
+  for (size_t ph = 0; ph < met->n_phases; ph++) {
+    const ko_phase_metrics *pm = &met->phases[ph];
+    if (!phase_matches(pm, name)) continue;
+    *found = 1;
+    if (pm->t0_s < 0) continue; /* phase not reached */
+    double T = fmax(pm->t1_s - pm->t0_s, 1e-3);
+    double gq;
+    if (pm->lift_time_s > 0) {
+      gq = pm->lift_time_s / T;
+    } else {
+      double minload = HUGE_VAL;
+      for (int w = 0; w < KO_NWHEELS; w++) minload = fmin(minload, pm->min_load_N[w]);
+      gq = -minload / (k->veh.mass_kg * KO_G_M_PER_S2 / 4);
+    }
+    g = fmax(g, gq);
+  }
+  return isfinite(g) ? g : -1.0;
+}
+
+/* A failed candidate: status and reason, taken from the local context. */
+static ko_status failed(ko_eval_out *out, const ko_ctx *local, const char *stage) {
+  char buf[1500];
+  ko_ctx_format(local, buf, sizeof buf);
+  out->status = local->status ? local->status : KO_ERR_INTERNAL;
+  snprintf(out->message, sizeof out->message, "%.60s: %.190s", stage, buf);
+  return KO_OK;
+}
+
+static int fatal_status(ko_status s) {
+  return s == KO_ERR_NOMEM || s == KO_ERR_IO || s == KO_ERR_INTERNAL || s == KO_ERR_USAGE;
+}
+
+#define STAGE_FAIL(s, stage)                                                           \
+  do {                                                                                 \
+    if (fatal_status(s)) return ko_fail(ctx, (s), "%s: %s", (stage), local.message);   \
+    return failed(out, &local, (stage));                                               \
+  } while (0)
+
+static ko_status evaluate(void *self, size_t sub, const double *x, ko_eval_out *out,
+                          ko_ctx *ctx) {
+  kart *k = self;
+  const ko_problem *p = k->p;
+  ko_ctx local;
+  ko_ctx_init(&local);
+  local.fail_alloc_after = ctx->fail_alloc_after;
+  ko_status s;
+  k->timing.n_evals++;
+  apply(k, sub, x);
+  /* geometric sanity the optimiser may break with the regulations off */
+  for (size_t i = 0; i < p->n_vars; i++) {
+    const ko_group *g = &k->work->groups[k->var_group[i]];
+    if (g->section.kind == KO_SECTION_TUBE && !(g->section.t_m < 0.5 * g->section.od_m)) {
+      out->status = KO_ERR_INPUT;
+      snprintf(out->message, sizeof out->message,
+               "group %s: wall %.4g mm not below half the outer diameter %.4g mm", g->name,
+               g->section.t_m / KO_MM, g->section.od_m / KO_MM);
+      return KO_OK;
+    }
+  }
+  /* condensation, the symbolic analysis reused within a sub-problem */
+  double t0 = ko_seconds();
+  if (k->cond && k->cond_sub != sub) ko_condenser_destroy(&k->cond);
+  if (!k->cond) {
+    if ((s = ko_condenser_create(k->work, &k->cond, &local))) STAGE_FAIL(s, "condensation");
+    k->cond_sub = sub;
+    k->timing.n_symbolic++;
+  }
+  ko_hub_compliance hc;
+  s = ko_condenser_run(k->cond, k->work, &hc, &local);
+  double t1 = ko_seconds();
+  k->timing.condense_s += t1 - t0;
+  if (s) STAGE_FAIL(s, "condensation");
+  double mass = 0;
+  if ((s = ko_frame_group_masses(k->work, k->group_mass, &mass, &local)))
+    STAGE_FAIL(s, "frame mass");
+  double *met = out->metrics;
+  met[M_FRAME_MASS] = mass;
+  met[M_KT] = hc.torsional_stiffness_Nmm_per_deg;
+  met[M_TWIST] = hc.twist_stiffness_N_per_m;
+  {
+    static const int ij[10][2] = {{0, 0}, {0, 1}, {0, 2}, {0, 3}, {1, 1},
+                                  {1, 2}, {1, 3}, {2, 2}, {2, 3}, {3, 3}};
+    for (int q = 0; q < 10; q++) met[M_C11 + q] = hc.C_m_per_N[ij[q][0]][ij[q][1]];
+  }
+  /* static load cases of the stress constraints (a workspace per call) */
+  size_t ms = M_FIXED;
+  for (size_t c = 0; c < p->n_constraints; c++) {
+    const ko_constraint_spec *cs = &p->constraints[c];
+    if (cs->kind != KO_CON_STRESS_MAX) continue;
+    const ko_load_case *lc = ko_frame_find_case(k->work, cs->load_case);
+    ko_static_result *sr = NULL;
+    double ts = ko_seconds();
+    s = ko_static_solve(k->work, lc, &sr, &local);
+    k->timing.static_s += ko_seconds() - ts;
+    if (s) STAGE_FAIL(s, "static load case");
+    met[ms] = sr->max_von_mises_Pa;
+    out->constraints[k->con_first[c]] = (sr->max_von_mises_Pa - cs->limit) / cs->limit;
+    ko_static_result_destroy(&sr);
+    ms++;
+  }
+  /* simulation of every maneuver; objective and metrics from the first */
+  double t2 = ko_seconds();
+  const double(*C)[KO_NWHEELS] = (const double(*)[KO_NWHEELS])hc.C_m_per_N;
+  if (!k->sim)
+    s = ko_sim_create(&k->veh, C, &k->sim, &local);
+  else
+    s = ko_sim_set_chassis(k->sim, C, &local);
+  if (s) {
+    k->timing.simulate_s += ko_seconds() - t2;
+    STAGE_FAIL(s, "load transfer");
+  }
+  ko_metrics m0;
+  memset(&m0, 0, sizeof m0);
+  for (size_t mi = 0; mi < k->n_man; mi++) {
+    ko_metrics mm;
+    s = ko_sim_run(k->sim, &k->man[mi], &mm, NULL, &local);
+    if (s) {
+      k->timing.simulate_s += ko_seconds() - t2;
+      char stage[160];
+      snprintf(stage, sizeof stage, "maneuver %s", k->man[mi].name);
+      STAGE_FAIL(s, stage);
+    }
+    if (mi == 0) m0 = mm;
+    for (size_t c = 0; c < p->n_constraints; c++) {
+      const ko_constraint_spec *cs = &p->constraints[c];
+      if (cs->kind != KO_CON_WHEELS_DOWN) continue;
+      for (size_t q = 0; q < cs->n_phases; q++) {
+        int found;
+        double g = wheels_down_value(k, &mm, cs->phases[q], &found);
+        double *slot = &out->constraints[k->con_first[c] + q];
+        *slot = mi == 0 ? g : fmax(*slot, g);
+      }
+    }
+  }
+  k->timing.simulate_s += ko_seconds() - t2;
+  met[M_CORNER_TIME] = m0.corner_time_s;
+  met[M_CORNER_SPEED] = m0.corner_speed_m_per_s;
+  met[M_INNER_LIFT_TIME] = m0.inner_rear_lift_time_s;
+  met[M_INNER_LIFT_MAX] = m0.inner_rear_max_lift_m;
+  met[M_INNER_MIN_LOAD] = m0.inner_rear_min_load_N;
+  met[M_PEAK_AY] = m0.peak_lateral_accel_g * KO_G_M_PER_S2;
+  met[M_LIFT_NOT_CORNERING] = m0.lift_time_not_cornering_s;
+  /* the remaining constraints */
+  for (size_t c = 0; c < p->n_constraints; c++) {
+    const ko_constraint_spec *cs = &p->constraints[c];
+    double *g = &out->constraints[k->con_first[c]];
+    double KT = hc.torsional_stiffness_Nmm_per_deg * NMM_PER_DEG; /* N m/rad */
+    switch (cs->kind) {
+    case KO_CON_MASS_MAX: g[0] = (mass - cs->limit) / cs->limit; break;
+    case KO_CON_TORSION_RANGE:
+      if (cs->lower > 0) *g++ = (cs->lower - KT) / cs->lower;
+      if (cs->upper > 0) *g = (KT - cs->upper) / cs->upper;
+      break;
+    case KO_CON_NO_ROLLOVER: g[0] = -1.0; break; /* a rollover fails the candidate */
+    default: break;
+    }
+  }
+  switch (p->objectives[0].kind) {
+  case KO_OBJ_CORNER_TIME: out->objective = met[M_CORNER_TIME]; break;
+  case KO_OBJ_INNER_REAR_LIFT: out->objective = met[M_INNER_LIFT_TIME]; break;
+  case KO_OBJ_PEAK_LATERAL_ACCEL: out->objective = met[M_PEAK_AY]; break;
+  case KO_OBJ_FRAME_MASS: out->objective = mass; break;
+  default: out->objective = NAN; break;
+  }
+  if (!isfinite(out->objective)) {
+    out->status = KO_ERR_NUMERIC;
+    snprintf(out->message, sizeof out->message, "the %s of this candidate is not finite%s",
+             ko_objective_name(p->objectives[0].kind),
+             p->objectives[0].kind == KO_OBJ_CORNER_TIME && !m0.inside_track
+                 ? " (the kart leaves the track at every speed tried)"
+                 : "");
+  }
+  out->status = out->status ? out->status : KO_OK;
+  return KO_OK;
+}
+
+static const ko_evaluator_ops kart_ops = {"kart", evaluate, destroy};
+
+ko_status ko_kart_evaluator_create(const ko_problem *p, const ko_kart_inputs *in,
+                                   ko_evaluator **out, ko_ctx *ctx) {
+  *out = NULL;
+  ko_status s = KO_OK;
+  kart *k = ko_calloc(ctx, 1, sizeof *k);
+  ko_evaluator *ev = ko_calloc(ctx, 1, sizeof *ev);
+  if (!k || !ev) goto nomem;
+  k->p = p;
+  if (!in->n_maneuvers) {
+    s = ko_fail_at(ctx, KO_ERR_INPUT, p->path, 0, 0, "maneuver",
+                   "a kart problem needs a maneuver");
+    goto fail;
+  }
+  if ((s = ko_frame_copy(in->frame, &k->work, ctx))) goto fail;
+  k->veh = *in->vehicle;
+  k->n_man = in->n_maneuvers;
+  k->man = ko_calloc(ctx, k->n_man, sizeof *k->man);
+  k->var_group = ko_calloc(ctx, p->n_vars ? p->n_vars : 1, sizeof *k->var_group);
+  k->sw_group = ko_calloc(ctx, p->n_switches ? p->n_switches : 1, sizeof *k->sw_group);
+  k->con_first = ko_calloc(ctx, p->n_constraints ? p->n_constraints : 1, sizeof *k->con_first);
+  k->group_mass = ko_calloc(ctx, k->work->n_groups ? k->work->n_groups : 1, sizeof(double));
+  if (!k->man || !k->var_group || !k->sw_group || !k->con_first || !k->group_mass) goto nomem;
+  memcpy(k->man, in->maneuvers, k->n_man * sizeof *k->man);
+  /* groups named by the variables and switches */
+  char list[1024] = "";
+  size_t used = 0;
+  for (size_t g = 0; g < k->work->n_groups && used < sizeof list; g++) {
+    int w = snprintf(list + used, sizeof list - used, "%s%s", g ? ", " : "",
+                     k->work->groups[g].name);
+    if (w > 0) used += (size_t)w;
+  }
+  for (size_t i = 0; i < p->n_vars; i++) {
+    const ko_design_var *v = &p->vars[i];
+    int g = ko_frame_find_group(k->work, v->group);
+    if (g < 0) {
+      s = ko_src_fail(ctx, &v->where, "unknown group '%s' (the frame %s has: %s)", v->group,
+                      p->frame_path, list);
+      goto fail;
+    }
+    if (k->work->groups[g].section.kind != KO_SECTION_TUBE) {
+      s = ko_src_fail(ctx, &v->where, "group '%s' is not a tube: od_mm/t_mm cannot vary",
+                      v->group);
+      goto fail;
+    }
+    k->var_group[i] = g;
+    /* a wall varied alone on the rear axle: the rule at the frame's od */
+    const ko_section *sec = &k->work->groups[g].section;
+    if (p->regulations && v->kind == KO_VAR_T && v->regulation == KO_REG_REAR_AXLE) {
+      int od_varied = 0;
+      for (size_t j = 0; j < p->n_vars; j++)
+        if (p->vars[j].kind == KO_VAR_OD && !strcmp(p->vars[j].group, v->group)) od_varied = 1;
+      double tmin = (2.9 - 0.1 * (sec->od_m / KO_MM - 40.0)) * KO_MM;
+      if (!od_varied && v->lower < tmin - 1e-12) {
+        s = ko_src_fail(ctx, &v->where,
+                        "lower bound %g mm of the rear-axle wall is below the regulations "
+                        "(at least %.2f mm at the frame's %g mm outer diameter)",
+                        v->lower / KO_MM, tmin / KO_MM, sec->od_m / KO_MM);
+        goto fail;
+      }
+    }
+    if (p->regulations && v->kind == KO_VAR_T && v->regulation == KO_REG_REAR_AXLE &&
+        sec->od_m > 0.050 + 1e-12) {
+      s = ko_src_fail(ctx, &v->where, "the frame's rear axle od %g mm is above the 50 mm rule",
+                      sec->od_m / KO_MM);
+      goto fail;
+    }
+  }
+  for (size_t j = 0; j < p->n_switches; j++) {
+    const ko_presence_switch *sw = &p->switches[j];
+    int g = ko_frame_find_group(k->work, sw->group);
+    if (g < 0) {
+      s = ko_src_fail(ctx, &sw->where, "unknown group '%s' (the frame %s has: %s)", sw->group,
+                      p->frame_path, list);
+      goto fail;
+    }
+    if (!k->work->groups[g].optional) {
+      s = ko_src_fail(ctx, &sw->where,
+                      "group '%s' is not optional in the frame (mark it 'optional: true')",
+                      sw->group);
+      goto fail;
+    }
+    k->sw_group[j] = g;
+  }
+  /* objective needs */
+  if (p->objectives[0].kind == KO_OBJ_CORNER_TIME && k->man[0].kind != KO_MANEUVER_CORNER) {
+    s = ko_src_fail(ctx, &p->objectives[0].where,
+                    "corner_time needs a closed-loop corner maneuver first (kind: corner)");
+    goto fail;
+  }
+  if (p->objectives[0].kind == KO_OBJ_ANALYTIC) {
+    s = ko_src_fail(ctx, &p->objectives[0].where, "objective 'analytic' is for analytic models");
+    goto fail;
+  }
+  /* constraint slots and names, then metric names */
+  size_t n_con = 0, n_stress = 0;
+  for (size_t c = 0; c < p->n_constraints; c++) {
+    const ko_constraint_spec *cs = &p->constraints[c];
+    k->con_first[c] = n_con;
+    switch (cs->kind) {
+    case KO_CON_TORSION_RANGE: n_con += (cs->lower > 0) + (cs->upper > 0); break;
+    case KO_CON_WHEELS_DOWN: n_con += cs->n_phases; break;
+    case KO_CON_STRESS_MAX:
+      if (!ko_frame_find_case(k->work, cs->load_case)) {
+        s = ko_src_fail(ctx, &cs->where, "unknown load case '%s' in the frame %s",
+                        cs->load_case, p->frame_path);
+        goto fail;
+      }
+      n_stress++;
+      n_con++;
+      break;
+    default: n_con++; break;
+    }
+  }
+  k->n_con = n_con;
+  k->n_met = M_FIXED + n_stress;
+  k->names = ko_calloc(ctx, k->n_con + k->n_met, sizeof *k->names);
+  k->con_ptrs = ko_calloc(ctx, k->n_con ? k->n_con : 1, sizeof *k->con_ptrs);
+  k->met_ptrs = ko_calloc(ctx, k->n_met, sizeof *k->met_ptrs);
+  if (!k->names || !k->con_ptrs || !k->met_ptrs) goto nomem;
+  for (size_t c = 0; c < p->n_constraints; c++) {
+    const ko_constraint_spec *cs = &p->constraints[c];
+    char (*nm)[KO_OPT_NAME_MAX] = &k->names[k->con_first[c]];
+    switch (cs->kind) {
+    case KO_CON_MASS_MAX: snprintf(nm[0], KO_OPT_NAME_MAX, "frame_mass"); break;
+    case KO_CON_STRESS_MAX: snprintf(nm[0], KO_OPT_NAME_MAX, "stress:%.100s", cs->load_case); break;
+    case KO_CON_TORSION_RANGE: {
+      size_t q = 0;
+      if (cs->lower > 0) snprintf(nm[q++], KO_OPT_NAME_MAX, "torsional_stiffness_min");
+      if (cs->upper > 0) snprintf(nm[q], KO_OPT_NAME_MAX, "torsional_stiffness_max");
+      break;
+    }
+    case KO_CON_WHEELS_DOWN:
+      for (size_t q = 0; q < cs->n_phases; q++)
+        snprintf(nm[q], KO_OPT_NAME_MAX, "wheels_down:%.100s", cs->phases[q]);
+      break;
+    case KO_CON_NO_ROLLOVER: snprintf(nm[0], KO_OPT_NAME_MAX, "no_rollover"); break;
+    default: snprintf(nm[0], KO_OPT_NAME_MAX, "constraint%zu", c); break;
+    }
+  }
+  for (size_t i = 0; i < k->n_con; i++) k->con_ptrs[i] = k->names[i];
+  for (size_t i = 0; i < M_FIXED; i++) {
+    snprintf(k->names[k->n_con + i], KO_OPT_NAME_MAX, "%s", fixed_metrics[i]);
+  }
+  {
+    size_t q = M_FIXED;
+    for (size_t c = 0; c < p->n_constraints; c++)
+      if (p->constraints[c].kind == KO_CON_STRESS_MAX)
+        snprintf(k->names[k->n_con + q++], KO_OPT_NAME_MAX, "max_von_mises_Pa:%.100s",
+                 p->constraints[c].load_case);
+  }
+  for (size_t i = 0; i < k->n_met; i++) k->met_ptrs[i] = k->names[k->n_con + i];
+  ev->ops = &kart_ops;
+  ev->self = k;
+  ev->n_constraints = k->n_con;
+  ev->constraint_names = k->con_ptrs;
+  ev->n_metrics = k->n_met;
+  ev->metric_names = k->met_ptrs;
+  *out = ev;
+  return KO_OK;
+nomem:
+  s = ko_fail(ctx, KO_ERR_NOMEM, "out of memory");
+fail:
+  destroy(k);
+  ko_free(ev);
+  return s;
+}
+
+ko_status ko_kart_evaluator_timing(const ko_evaluator *ev, ko_kart_timing *out, ko_ctx *ctx) {
+  if (!ev || ev->ops != &kart_ops)
+    return ko_fail(ctx, KO_ERR_USAGE, "not a kart evaluator");
+  *out = ((const kart *)ev->self)->timing;
+  return KO_OK;
+}
