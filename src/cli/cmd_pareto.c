@@ -1,0 +1,670 @@
+/* kartopt pareto: the non-dominated designs of a run database (exports,
+ * frame files, plot with the knee point and the original design), the
+ * epsilon-constraint sweep of a multi-objective problem (--run, threads,
+ * --mpi, --subproblem), and the merge of per-task databases (--merge). */
+#include <errno.h>
+#include <jansson.h>
+#include <math.h>
+#include <signal.h>
+#include <sqlite3.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "cli/cli.h"
+#include "io/io.h"
+#include "optim/optim.h"
+#include "optim/pareto.h"
+
+const char ko_cmd_pareto_summary[] =
+    "Pareto front of a run database (CSV, JSON, frames, plot); --run sweeps, --merge";
+
+static const char usage[] =
+    "kartopt pareto RUN.sqlite [--out DIR] [--objectives A,B[,C]] [--json]\n"
+    "       kartopt pareto --run PROBLEM [--db FILE] [--out DIR] [--points N] [--threads N]\n"
+    "                      [--mpi] [--subproblem K] [--maxeval N] [--json] [--quiet]\n"
+    "       kartopt pareto --merge A.sqlite B.sqlite ... --db OUT.sqlite [--json]";
+
+static volatile sig_atomic_t stop_flag = 0;
+static void on_signal(int sig) {
+  (void)sig;
+  stop_flag = 1;
+}
+
+/* ---- units of what is shown ------------------------------------------------ */
+
+static int ends_with(const char *s, const char *suffix) {
+  size_t a = strlen(s), b = strlen(suffix);
+  return a >= b && !strcmp(s + a - b, suffix);
+}
+
+/* File/screen scale (SI per shown unit) of a design variable by its name. */
+static double var_scale(const ko_problem *p, const char *name) {
+  if (p)
+    for (size_t i = 0; i < p->n_vars; i++)
+      if (!strcmp(p->vars[i].name, name)) return p->vars[i].file_scale;
+  if (ends_with(name, "_mm")) return KO_MM;
+  if (ends_with(name, "_deg")) return KO_DEG;
+  return 1;
+}
+
+static const char *var_unit(const char *name) {
+  if (ends_with(name, "_mm")) return "mm";
+  if (ends_with(name, "_deg")) return "deg";
+  return "-";
+}
+
+static const char *metric_unit(const char *name) {
+  if (!strcmp(name, "corner_time")) return "s";
+  if (!strcmp(name, "inner_rear_lift")) return "s";
+  if (!strcmp(name, "peak_lateral_accel")) return "m/s^2";
+  if (!strcmp(name, "frame_mass")) return "kg";
+  if (ends_with(name, "_s")) return "s";
+  if (ends_with(name, "_kg")) return "kg";
+  if (ends_with(name, "_m")) return "m";
+  if (ends_with(name, "_N")) return "N";
+  if (ends_with(name, "_Pa")) return "Pa";
+  return "-";
+}
+
+/* ---- the original (start) design --------------------------------------------
+ * The sweep's first anchor starts from the variables' start values, which
+ * the problem format takes from the base frame unless the file sets them:
+ * its first evaluation is the original configuration (the paper's kart for
+ * the reference problems). */
+static int find_start_design(const char *db_path, const ko_pareto_front *F, double *f) {
+  sqlite3 *db = NULL;
+  int found = 0;
+  if (sqlite3_open_v2(db_path, &db, SQLITE_OPEN_READONLY, NULL) != SQLITE_OK) {
+    sqlite3_close(db);
+    return 0;
+  }
+  sqlite3_stmt *q = NULL;
+  if (sqlite3_prepare_v2(db,
+                         "SELECT e.metrics, e.status FROM evaluations e JOIN pareto_subproblems p "
+                         "ON p.run_id = e.run_id WHERE p.k = 0 AND e.sub = 0 AND e.seq = 0 "
+                         "ORDER BY p.sweep_id DESC LIMIT 1",
+                         -1, &q, NULL) == SQLITE_OK &&
+      sqlite3_step(q) == SQLITE_ROW && !strcmp((const char *)sqlite3_column_text(q, 1), "ok")) {
+    json_error_t e;
+    json_t *mo = json_loads((const char *)sqlite3_column_text(q, 0), 0, &e);
+    found = mo != NULL;
+    for (int j = 0; found && j < F->m; j++) {
+      json_t *v = json_object_get(mo, F->objective_names[j]);
+      if (!json_is_number(v)) found = 0;
+      else f[j] = json_number_value(v);
+    }
+    json_decref(mo);
+  }
+  sqlite3_finalize(q);
+  sqlite3_close(db);
+  return found;
+}
+
+/* ---- exports ---------------------------------------------------------------- */
+
+typedef struct export_info {
+  size_t knee;
+  int have_start;
+  double start_f[KO_PARETO_MAX_OBJ];
+  int frames_written;
+  char frames_note[1300];
+} export_info;
+
+static ko_status write_csv(const char *path, const ko_pareto_front *F, const ko_problem *p,
+                           ko_ctx *ctx) {
+  size_t nc = 4 + (size_t)F->m + F->n_vars + F->n_constraints + F->n_metrics;
+  const char **names = ko_calloc(ctx, nc, sizeof *names);
+  const char **units = ko_calloc(ctx, nc, sizeof *units);
+  double *data = ko_calloc(ctx, (F->n ? F->n : 1) * nc, sizeof *data);
+  char (*onames)[80] = ko_calloc(ctx, (size_t)F->m + F->n_constraints + 1, sizeof *onames);
+  ko_status s = KO_OK;
+  if (!names || !units || !data || !onames) {
+    s = ctx->status;
+    goto out;
+  }
+  size_t c = 0;
+  names[c] = "design"; units[c++] = "-";
+  names[c] = "subproblem"; units[c++] = "-";
+  names[c] = "run_id"; units[c++] = "-";
+  names[c] = "seq"; units[c++] = "-";
+  for (int j = 0; j < F->m; j++) {
+    snprintf(onames[j], sizeof onames[j], "objective.%s", F->objective_names[j]);
+    names[c] = onames[j];
+    units[c++] = metric_unit(F->objective_names[j]);
+  }
+  for (size_t i = 0; i < F->n_vars; i++) {
+    names[c] = F->var_names[i];
+    units[c++] = var_unit(F->var_names[i]);
+  }
+  for (size_t i = 0; i < F->n_constraints; i++) {
+    snprintf(onames[F->m + i], sizeof onames[0], "g.%s", F->constraint_names[i]);
+    names[c] = onames[F->m + i];
+    units[c++] = "-";
+  }
+  for (size_t i = 0; i < F->n_metrics; i++) {
+    names[c] = F->metric_names[i];
+    units[c++] = metric_unit(F->metric_names[i]);
+  }
+  for (size_t r = 0; r < F->n; r++) {
+    const ko_pareto_design *d = &F->designs[r];
+    double *row = data + r * nc;
+    size_t k = 0;
+    row[k++] = (double)r;
+    row[k++] = (double)d->k;
+    row[k++] = (double)d->run_id;
+    row[k++] = (double)d->seq;
+    for (int j = 0; j < F->m; j++) row[k++] = d->f[j];
+    for (size_t i = 0; i < F->n_vars; i++) row[k++] = d->x[i] / var_scale(p, F->var_names[i]);
+    for (size_t i = 0; i < F->n_constraints; i++) row[k++] = d->constraints[i];
+    for (size_t i = 0; i < F->n_metrics; i++) row[k++] = d->metrics[i];
+  }
+  s = ko_csv_write(path, names, units, nc, data, F->n, ctx);
+out:
+  ko_free(names);
+  ko_free(units);
+  ko_free(data);
+  ko_free(onames);
+  return s;
+}
+
+static json_t *front_json(const ko_pareto_front *F, const ko_problem *p, const export_info *ex,
+                          const char *db_path) {
+  json_t *o = json_object();
+  json_object_set_new(o, "database", json_string(db_path));
+  json_object_set_new(o, "problem", json_string(F->problem_path));
+  json_t *objs = json_array();
+  for (int j = 0; j < F->m; j++) {
+    json_t *a = json_object();
+    json_object_set_new(a, "name", json_string(F->objective_names[j]));
+    json_object_set_new(a, "sense", json_string(F->senses[j] > 0 ? "min" : "max"));
+    json_object_set_new(a, "unit", json_string(metric_unit(F->objective_names[j])));
+    json_array_append_new(objs, a);
+  }
+  json_object_set_new(o, "objectives", objs);
+  json_object_set_new(o, "evaluations", json_integer(F->n_evals));
+  json_object_set_new(o, "feasible", json_integer(F->n_feasible));
+  json_object_set_new(o, "front_size", json_integer((json_int_t)F->n));
+  json_object_set_new(o, "hypervolume_normalised",
+                      isfinite(F->hypervolume) ? json_real(F->hypervolume) : json_null());
+  json_object_set_new(o, "hypervolume_reference",
+                      json_string("objectives scaled to [ideal, nadir] = [0, 1], reference 1.1"));
+  json_t *id = json_array(), *nd = json_array();
+  for (int j = 0; j < F->m; j++) {
+    /* shown in each objective's own sense */
+    json_array_append_new(id, json_real(F->senses[j] * F->ideal[j]));
+    json_array_append_new(nd, json_real(F->senses[j] * F->nadir[j]));
+  }
+  json_object_set_new(o, "ideal", id);
+  json_object_set_new(o, "nadir", nd);
+  json_object_set_new(o, "knee", ex->knee == (size_t)-1 ? json_null()
+                                                        : json_integer((json_int_t)ex->knee));
+  if (ex->have_start) {
+    json_t *st = json_object();
+    for (int j = 0; j < F->m; j++)
+      json_object_set_new(st, F->objective_names[j], json_real(ex->start_f[j]));
+    json_object_set_new(o, "original_design", st);
+  } else {
+    json_object_set_new(o, "original_design", json_null());
+  }
+  json_object_set_new(o, "frames", json_string(ex->frames_note));
+  json_t *ds = json_array();
+  for (size_t r = 0; r < F->n; r++) {
+    const ko_pareto_design *d = &F->designs[r];
+    json_t *a = json_object();
+    json_object_set_new(a, "design", json_integer((json_int_t)r));
+    json_object_set_new(a, "subproblem", json_integer(d->k));
+    json_object_set_new(a, "run_id", json_integer(d->run_id));
+    json_object_set_new(a, "seq", json_integer(d->seq));
+    json_t *ob = json_object(), *x = json_object(), *g = json_object(), *mt = json_object();
+    for (int j = 0; j < F->m; j++) json_object_set_new(ob, F->objective_names[j], json_real(d->f[j]));
+    for (size_t i = 0; i < F->n_vars; i++)
+      json_object_set_new(x, F->var_names[i], json_real(d->x[i] / var_scale(p, F->var_names[i])));
+    for (size_t i = 0; i < F->n_constraints; i++)
+      json_object_set_new(g, F->constraint_names[i], json_real(d->constraints[i]));
+    for (size_t i = 0; i < F->n_metrics; i++)
+      json_object_set_new(mt, F->metric_names[i],
+                          isfinite(d->metrics[i]) ? json_real(d->metrics[i]) : json_null());
+    json_object_set_new(a, "objectives", ob);
+    json_object_set_new(a, "variables", x);
+    json_object_set_new(a, "constraints", g);
+    json_object_set_new(a, "metrics", mt);
+    json_t *hex = json_array();
+    for (size_t i = 0; i < F->n_vars; i++) {
+      char h[40];
+      snprintf(h, sizeof h, "%a", d->x[i]);
+      json_array_append_new(hex, json_string(h));
+    }
+    json_object_set_new(a, "x_hex", hex);
+    if (ex->frames_written) {
+      char fr[64];
+      snprintf(fr, sizeof fr, "designs/design_%03zu.yaml", r);
+      json_object_set_new(a, "frame", json_string(fr));
+    }
+    json_object_set_new(a, "knee", json_boolean(r == ex->knee));
+    json_array_append_new(ds, a);
+  }
+  json_object_set_new(o, "designs", ds);
+  return o;
+}
+
+static ko_status write_plot(const char *path, const ko_pareto_front *F, const export_info *ex,
+                            ko_ctx *ctx) {
+  int pairs[3][2] = {{0, 1}, {0, 2}, {1, 2}};
+  int np = F->m == 2 ? 1 : 3;
+  ko_plot panels[3];
+  ko_plot_series series[3][2];
+  ko_plot_note notes[3][2];
+  double *buf = ko_calloc(ctx, (F->n ? F->n : 1) * 6 + 6, sizeof *buf);
+  if (!buf) return ctx->status;
+  char titles[3][200], xl[3][96], yl[3][96];
+  for (int k = 0; k < np; k++) {
+    int a = pairs[k][0], b = pairs[k][1];
+    double *x = buf + (size_t)k * 2 * (F->n + 1), *y = x + F->n + 1;
+    for (size_t i = 0; i < F->n; i++) {
+      x[i] = F->designs[i].f[a];
+      y[i] = F->designs[i].f[b];
+    }
+    /* a 3-objective front projected on a pair is not a staircase: points */
+    series[k][0] = (ko_plot_series){"non-dominated designs", x, y, F->n,
+                                    F->m == 2 ? KO_PLOT_LINE_POINTS : KO_PLOT_POINTS};
+    size_t ns = 1, nn = 0;
+    if (ex->knee != (size_t)-1) {
+      notes[k][nn++] = (ko_plot_note){x[ex->knee], y[ex->knee], "knee"};
+    }
+    if (ex->have_start) {
+      x[F->n] = ex->start_f[a];
+      y[F->n] = ex->start_f[b];
+      series[k][ns++] = (ko_plot_series){"original design", x + F->n, y + F->n, 1, KO_PLOT_POINTS};
+      notes[k][nn++] = (ko_plot_note){x[F->n], y[F->n], "original"};
+    }
+    snprintf(titles[k], sizeof titles[k], "Pareto front: %zu designs, normalised HV %.4f", F->n,
+             F->hypervolume);
+    snprintf(xl[k], sizeof xl[k], "%s (%s, %s)", F->objective_names[a],
+             metric_unit(F->objective_names[a]), F->senses[a] > 0 ? "min" : "max");
+    snprintf(yl[k], sizeof yl[k], "%s (%s, %s)", F->objective_names[b],
+             metric_unit(F->objective_names[b]), F->senses[b] > 0 ? "min" : "max");
+    memset(&panels[k], 0, sizeof panels[k]);
+    panels[k].title = titles[k];
+    panels[k].xlabel = xl[k];
+    panels[k].ylabel = yl[k];
+    panels[k].series = series[k];
+    panels[k].n_series = ns;
+    panels[k].notes = notes[k];
+    panels[k].n_notes = nn;
+  }
+  ko_status s = ko_plot_write_png(path, panels, (size_t)np, 1, np, ctx);
+  ko_free(buf);
+  return s;
+}
+
+/* Exports the front of db_path into out_dir; returns the JSON summary (or
+ * NULL on failure, ctx set). */
+static json_t *export_front(const char *db_path, const char *out_dir, const char *const *objs,
+                            int m, ko_ctx *ctx) {
+  ko_pareto_front *F = NULL;
+  ko_problem *p = NULL;
+  json_t *res = NULL;
+  double tol = 1e-9;
+  if (ko_pareto_front_load(db_path, objs, m, tol, &F, ctx)) return NULL;
+  export_info ex;
+  memset(&ex, 0, sizeof ex);
+  ex.knee = (size_t)-1;
+  double *fm = ko_calloc(ctx, (F->n ? F->n : 1) * (size_t)F->m, sizeof *fm);
+  if (!fm) goto out;
+  for (size_t i = 0; i < F->n; i++)
+    for (int j = 0; j < F->m; j++) fm[i * F->m + j] = F->senses[j] * F->designs[i].f[j];
+  if (F->n && ko_pareto_knee(fm, F->n, F->m, &ex.knee, ctx)) goto out;
+  ex.have_start = find_start_design(db_path, F, ex.start_f);
+  if (ko_cli_mkdirs(out_dir)) {
+    ko_fail(ctx, KO_ERR_IO, "cannot create output folder %s: %s", out_dir, strerror(errno));
+    goto out;
+  }
+  /* frame files need the problem (its base frame and groups) */
+  {
+    ko_ctx pc;
+    ko_ctx_init(&pc);
+    if (F->problem_path[0] && access(F->problem_path, R_OK) == 0 &&
+        ko_io_read_problem(F->problem_path, &p, &pc) == KO_OK) {
+      char dir[KO_OPT_PATH_MAX + 16], path[KO_OPT_PATH_MAX + 64];
+      snprintf(dir, sizeof dir, "%s/designs", out_dir);
+      if (ko_cli_mkdirs(dir)) {
+        ko_fail(ctx, KO_ERR_IO, "cannot create %s: %s", dir, strerror(errno));
+        goto out;
+      }
+      for (size_t i = 0; i < F->n; i++) {
+        snprintf(path, sizeof path, "%s/design_%03zu.yaml", dir, i);
+        char comment[512];
+        int w = snprintf(comment, sizeof comment, "Pareto design %zu of %s:", i, p->name);
+        for (int j = 0; j < F->m && w > 0 && (size_t)w < sizeof comment; j++)
+          w += snprintf(comment + w, sizeof comment - (size_t)w, " %s = %.8g",
+                        F->objective_names[j], F->designs[i].f[j]);
+        if (ko_io_write_design(path, p, F->designs[i].sub, F->designs[i].x, comment, ctx))
+          goto out;
+      }
+      ex.frames_written = 1;
+      snprintf(ex.frames_note, sizeof ex.frames_note, "%s/designs/design_NNN.yaml", out_dir);
+    } else {
+      char why[1100];
+      ko_ctx_format(&pc, why, sizeof why);
+      snprintf(ex.frames_note, sizeof ex.frames_note, "not written: problem file %.300s %.900s",
+               F->problem_path[0] ? F->problem_path : "(none)",
+               pc.status ? why : "is not readable");
+    }
+  }
+  char path[KO_OPT_PATH_MAX + 32];
+  snprintf(path, sizeof path, "%s/pareto.csv", out_dir);
+  if (write_csv(path, F, p, ctx)) goto out;
+  res = front_json(F, p, &ex, db_path);
+  snprintf(path, sizeof path, "%s/pareto.json", out_dir);
+  if (json_dump_file(res, path, JSON_INDENT(2) | JSON_REAL_PRECISION(17))) {
+    ko_fail(ctx, KO_ERR_IO, "cannot write %s", path);
+    json_decref(res);
+    res = NULL;
+    goto out;
+  }
+  snprintf(path, sizeof path, "%s/pareto.png", out_dir);
+  if (F->n && write_plot(path, F, &ex, ctx)) {
+    json_decref(res);
+    res = NULL;
+    goto out;
+  }
+  json_object_set_new(res, "out_dir", json_string(out_dir));
+out:
+  ko_free(fm);
+  ko_problem_destroy(&p);
+  ko_pareto_front_destroy(&F);
+  return res;
+}
+
+static void print_front(const json_t *res) {
+  json_t *ds = json_object_get(res, "designs"), *objs = json_object_get(res, "objectives");
+  printf("%lld non-dominated designs of %lld evaluations (%lld feasible); normalised "
+         "hypervolume %.5f\n",
+         (long long)json_integer_value(json_object_get(res, "front_size")),
+         (long long)json_integer_value(json_object_get(res, "evaluations")),
+         (long long)json_integer_value(json_object_get(res, "feasible")),
+         json_real_value(json_object_get(res, "hypervolume_normalised")));
+  size_t i;
+  json_t *d;
+  json_array_foreach(ds, i, d) {
+    printf("  %3zu", i);
+    size_t j;
+    json_t *o;
+    json_array_foreach(objs, j, o) {
+      const char *n = json_string_value(json_object_get(o, "name"));
+      printf("  %s %.6g", n, json_real_value(json_object_get(json_object_get(d, "objectives"), n)));
+    }
+    printf("%s\n", json_is_true(json_object_get(d, "knee")) ? "  <- knee" : "");
+  }
+  printf("written to %s\n", json_string_value(json_object_get(res, "out_dir")));
+}
+
+/* ---- evaluators for --run --------------------------------------------------- */
+
+static ko_status make_evaluator(const ko_problem *p, ko_evaluator **ev, ko_ctx *ctx) {
+  if (p->model == KO_MODEL_ANALYTIC) {
+    if (ko_pareto_analytic_known(p->function))
+      return ko_pareto_analytic_evaluator_create(p, ev, ctx);
+    return ko_analytic_evaluator_create(p, ev, ctx);
+  }
+  *ev = NULL;
+  return ko_fail_at(ctx, KO_ERR_INPUT, p->path, 0, 0, "model",
+                    "the kart model evaluator is not available in this build yet");
+}
+
+typedef struct run_progress {
+  int tty, quiet;
+} run_progress;
+
+static void on_progress(void *user, const ko_pareto_progress *pr) {
+  run_progress *rp = user;
+  if (rp->quiet) return;
+  fprintf(stderr, "%s[pareto] sub-problem %zu done (%zu/%zu)  evaluations %lld  front %zu",
+          rp->tty ? "\r\033[K" : "", pr->k, pr->done, pr->total, pr->evals, pr->front_size);
+  if (pr->have_hv) fprintf(stderr, "  hypervolume %.5f", pr->hypervolume);
+  fprintf(stderr, "  %.1f s%s", pr->elapsed_s, rp->tty ? "" : "\n");
+  fflush(stderr);
+}
+
+static int cmd_run(const char *problem_path, const char *db_path, const char *out_dir,
+                   long points, long threads, int mpi, long subproblem, long maxeval, int json,
+                   int quiet) {
+  ko_ctx ctx;
+  ko_ctx_init(&ctx);
+  ko_problem *p = NULL;
+  json_t *res = NULL;
+  int rc = 0;
+  char outbuf[KO_OPT_PATH_MAX], dbbuf[KO_OPT_PATH_MAX + 16];
+  if (ko_io_read_problem(problem_path, &p, &ctx)) goto fail;
+  if (maxeval > 0) p->alg.maxeval = maxeval;
+  if (p->n_objectives < 2 || p->n_objectives > 3) {
+    ko_fail_at(&ctx, KO_ERR_INPUT, p->path, 0, 0, "objective",
+               "a Pareto sweep needs a list of 2 or 3 objectives, this problem has %zu",
+               p->n_objectives);
+    goto fail;
+  }
+  if (!out_dir) {
+    snprintf(outbuf, sizeof outbuf, "results/%s", p->name);
+    out_dir = outbuf;
+  }
+  if (ko_cli_mkdirs(out_dir)) {
+    ko_fail(&ctx, KO_ERR_IO, "cannot create output folder %s: %s", out_dir, strerror(errno));
+    goto fail;
+  }
+  if (!db_path) {
+    snprintf(dbbuf, sizeof dbbuf, "%s/run.sqlite", out_dir);
+    db_path = dbbuf;
+  }
+  struct sigaction sa, old_int, old_term;
+  memset(&sa, 0, sizeof sa);
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, &old_int);
+  sigaction(SIGTERM, &sa, &old_term);
+  run_progress rp = {ko_cli_is_tty(), quiet};
+  ko_pareto_sweep_options o;
+  memset(&o, 0, sizeof o);
+  o.db_path = db_path;
+  o.n_eps = (size_t)points;
+  o.n_threads = (int)threads;
+  o.subproblem = subproblem;
+  o.mpi = mpi;
+  o.make_evaluator = make_evaluator;
+  o.stop = &stop_flag;
+  o.progress = on_progress;
+  o.progress_user = &rp;
+  ko_pareto_sweep_result r;
+  if (!quiet)
+    fprintf(stderr, "[pareto] %s: %zu objectives, %zu sub-problems, %s, budget %ld each, %ld "
+            "thread(s)%s, database %s\n",
+            p->name, p->n_objectives, ko_pareto_n_subproblems((int)p->n_objectives, (size_t)points),
+            ko_opt_algorithm_name(p->alg.algorithm), p->alg.maxeval, threads,
+            mpi ? ", MPI" : "", db_path);
+  ko_status s = ko_pareto_sweep_run(p, &o, &r, &ctx);
+  sigaction(SIGINT, &old_int, NULL);
+  sigaction(SIGTERM, &old_term, NULL);
+  if (!quiet && rp.tty) fprintf(stderr, "\n");
+  if (s) {
+    if (mpi) ko_mpi_finalize();
+    goto fail;
+  }
+  if (r.mpi_rank != 0) { /* rank 0 reports */
+    ko_mpi_finalize();
+    ko_problem_destroy(&p);
+    return 0;
+  }
+  res = export_front(db_path, out_dir, NULL, 0, &ctx);
+  if (mpi) ko_mpi_finalize();
+  if (!res) goto fail;
+  json_t *sw = json_object();
+  json_object_set_new(sw, "subproblems", json_integer((json_int_t)r.n_subproblems));
+  json_object_set_new(sw, "run", json_integer((json_int_t)r.n_run));
+  json_object_set_new(sw, "failed", json_integer((json_int_t)r.n_failed));
+  json_object_set_new(sw, "interrupted", json_boolean(r.interrupted));
+  json_object_set_new(sw, "threads", json_integer(threads));
+  json_object_set_new(sw, "mpi_ranks", json_integer(r.mpi_size));
+  json_object_set_new(sw, "subproblem", subproblem >= 0 ? json_integer(subproblem) : json_null());
+  json_object_set_new(sw, "wall_s", json_real(r.wall_s));
+  json_object_set_new(res, "sweep", sw);
+  if (json) {
+    rc = ko_cli_print_json(res);
+    res = NULL;
+  } else {
+    print_front(res);
+    if (r.interrupted) printf("interrupted: run the same command again to resume\n");
+  }
+  json_decref(res);
+  ko_problem_destroy(&p);
+  return rc ? rc : r.interrupted ? ko_status_exit_code(KO_ERR_INTERRUPTED) : 0;
+fail:
+  json_decref(res);
+  ko_problem_destroy(&p);
+  return ko_cli_fail("pareto", &ctx);
+}
+
+int ko_cmd_pareto(int argc, char **argv) {
+  const char *db = NULL, *out_dir = NULL, *run = NULL, *objs_text = NULL, *db_out = NULL;
+  const char *inputs[256];
+  size_t n_inputs = 0;
+  int json = 0, quiet = 0, mpi = 0, merge = 0;
+  long points = 10, threads = 1, subproblem = -1, maxeval = -1;
+  for (int i = 1; i < argc; i++) {
+    const char *a = argv[i];
+    if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
+      printf("usage: %s\n\n"
+             "Reads every feasible evaluation of a run database (read-only: a run that is\n"
+             "still going or was killed is fine), keeps the non-dominated designs with\n"
+             "weakly dominated ones filtered out, and writes DIR/pareto.csv, pareto.json,\n"
+             "pareto.png (pairwise panels for three objectives; knee point and original\n"
+             "design marked) and DIR/designs/design_NNN.yaml (frame files extending the\n"
+             "base frame).  Objectives default to the database's Pareto sweep; name them\n"
+             "(metrics, '-' prefix to maximise) for other runs.\n\n"
+             "  --out DIR          output folder (default: beside the database, DB-pareto/)\n"
+             "  --objectives LIST  comma-separated metric names\n"
+             "  --run PROBLEM      run the epsilon-constraint sweep of a problem with 2-3\n"
+             "                     objectives first (docs/optimisation.md), then export\n"
+             "  --points N         epsilon values per constrained objective (default 10)\n"
+             "  --threads N        sub-problems in parallel threads (default 1)\n"
+             "  --mpi              split sub-problems over MPI ranks (mpirun -np N ...)\n"
+             "  --subproblem K     run the anchors and sub-problem K only (Slurm arrays)\n"
+             "  --maxeval N        evaluation budget per sub-problem\n"
+             "  --merge DB...      merge run databases into --db OUT (docs/cluster.md)\n"
+             "  --db FILE          run database of --run, output of --merge\n"
+             "  --json             one JSON object on stdout\n"
+             "  --quiet            no progress output\n",
+             usage);
+      return 0;
+    } else if (!strcmp(a, "--json")) {
+      json = 1;
+    } else if (!strcmp(a, "--quiet")) {
+      quiet = 1;
+    } else if (!strcmp(a, "--mpi")) {
+      mpi = 1;
+    } else if (!strcmp(a, "--merge")) {
+      merge = 1;
+    } else if ((!strcmp(a, "--out") || !strcmp(a, "--objectives") || !strcmp(a, "--run") ||
+                !strcmp(a, "--db") || !strcmp(a, "--points") || !strcmp(a, "--threads") ||
+                !strcmp(a, "--subproblem") || !strcmp(a, "--maxeval")) &&
+               i + 1 < argc) {
+      const char *v = argv[++i];
+      if (!strcmp(a, "--out")) out_dir = v;
+      else if (!strcmp(a, "--objectives")) objs_text = v;
+      else if (!strcmp(a, "--run")) run = v;
+      else if (!strcmp(a, "--db")) db_out = v;
+      else if (!strcmp(a, "--points")) {
+        if (ko_cli_parse_long(v, 1, 1000, &points))
+          return ko_cli_usage_error("pareto", usage, "--points needs an integer 1..1000");
+      } else if (!strcmp(a, "--threads")) {
+        if (ko_cli_parse_long(v, 1, 256, &threads))
+          return ko_cli_usage_error("pareto", usage, "--threads needs an integer 1..256");
+      } else if (!strcmp(a, "--subproblem")) {
+        if (ko_cli_parse_long(v, 0, 1000000, &subproblem))
+          return ko_cli_usage_error("pareto", usage, "--subproblem needs an integer >= 0");
+      } else if (ko_cli_parse_long(v, 1, 100000000, &maxeval)) {
+        return ko_cli_usage_error("pareto", usage, "--maxeval needs a positive integer");
+      }
+    } else if (a[0] == '-') {
+      return ko_cli_usage_error("pareto", usage, "unknown or incomplete option '%s'", a);
+    } else if (merge) {
+      if (n_inputs == sizeof inputs / sizeof inputs[0])
+        return ko_cli_usage_error("pareto", usage, "too many databases to merge");
+      inputs[n_inputs++] = a;
+    } else if (!db) {
+      db = a;
+    } else {
+      return ko_cli_usage_error("pareto", usage, "one run database only (or --merge)");
+    }
+  }
+  if (mpi && !ko_mpi_available())
+    return ko_cli_usage_error("pareto", usage,
+                              "--mpi: this kartopt was built without MPI (install "
+                              "libopenmpi-dev and re-run cmake)");
+  if ((mpi || subproblem >= 0 || maxeval > 0) && !run)
+    return ko_cli_usage_error("pareto", usage, "--mpi, --subproblem and --maxeval go with --run");
+  if (mpi && subproblem >= 0)
+    return ko_cli_usage_error("pareto", usage, "--mpi and --subproblem exclude each other");
+  if (merge) {
+    if (run || db) return ko_cli_usage_error("pareto", usage, "--merge takes databases only");
+    if (!n_inputs || !db_out)
+      return ko_cli_usage_error("pareto", usage, "--merge needs databases and --db OUT");
+    ko_ctx ctx;
+    ko_ctx_init(&ctx);
+    long long added = 0;
+    for (size_t i = 0; i < n_inputs; i++)
+      if (access(inputs[i], R_OK) != 0) {
+        ko_fail_at(&ctx, KO_ERR_IO, inputs[i], 0, 0, NULL, "cannot read: %s", strerror(errno));
+        return ko_cli_fail("pareto", &ctx);
+      }
+    if (ko_pareto_merge(db_out, inputs, n_inputs, &added, &ctx)) return ko_cli_fail("pareto", &ctx);
+    if (json) {
+      json_t *o = json_object();
+      json_object_set_new(o, "database", json_string(db_out));
+      json_object_set_new(o, "inputs", json_integer((json_int_t)n_inputs));
+      json_object_set_new(o, "runs_added", json_integer(added));
+      return ko_cli_print_json(o);
+    }
+    printf("merged %zu database(s) into %s: %lld run(s) added\n", n_inputs, db_out, added);
+    return 0;
+  }
+  if (run) {
+    if (db) return ko_cli_usage_error("pareto", usage, "--run takes its database with --db");
+    return cmd_run(run, db_out, out_dir, points, threads, mpi, subproblem, maxeval, json, quiet);
+  }
+  if (!db) return ko_cli_usage_error("pareto", usage, "no run database given");
+  /* objectives named on the command line */
+  char buf[512];
+  const char *objs[KO_PARETO_MAX_OBJ];
+  int m = 0;
+  if (objs_text) {
+    snprintf(buf, sizeof buf, "%s", objs_text);
+    for (char *t = strtok(buf, ","); t; t = strtok(NULL, ",")) {
+      if (m == KO_PARETO_MAX_OBJ)
+        return ko_cli_usage_error("pareto", usage, "--objectives: 2 or 3 names");
+      objs[m++] = t;
+    }
+    if (m < 2) return ko_cli_usage_error("pareto", usage, "--objectives: 2 or 3 names");
+  }
+  char outbuf[KO_OPT_PATH_MAX + 16];
+  if (!out_dir) {
+    snprintf(outbuf, sizeof outbuf, "%s", db);
+    char *dot = strrchr(outbuf, '.');
+    char *slash = strrchr(outbuf, '/');
+    if (dot && (!slash || dot > slash)) *dot = '\0';
+    strncat(outbuf, "-pareto", sizeof outbuf - strlen(outbuf) - 1);
+    out_dir = outbuf;
+  }
+  ko_ctx ctx;
+  ko_ctx_init(&ctx);
+  if (access(db, R_OK) != 0) {
+    ko_fail_at(&ctx, KO_ERR_IO, db, 0, 0, NULL, "cannot read run database: %s", strerror(errno));
+    return ko_cli_fail("pareto", &ctx);
+  }
+  json_t *res = export_front(db, out_dir, objs_text ? objs : NULL, m, &ctx);
+  if (!res) return ko_cli_fail("pareto", &ctx);
+  if (json) return ko_cli_print_json(res);
+  print_front(res);
+  json_decref(res);
+  return 0;
+}
