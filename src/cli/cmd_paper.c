@@ -1,0 +1,409 @@
+/* kartopt paper [--out DIR] [--dt-ms X]: the paper's results section rebuilt
+ * with kartopt, in one command (issue 5): the static bench test (Table 2),
+ * the free-free modes, the handling-model validation against the linear
+ * bicycle model (Fig. 17) and the parametric study of the four
+ * configurations on the three-phase corner (Figs. 18-20) with the paper's
+ * three findings checked.  Writes DIR/paper.md, DIR/paper.json, the
+ * comparison tables and the plots. */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "cli/cli.h"
+#include "cli/compare.h"
+#include "io/io.h"
+
+const char ko_cmd_paper_summary[] = "reproduce the paper's validation and parametric study";
+
+static const char usage[] = "kartopt paper [--out DIR] [--dt-ms X] [--json]\n"
+                            "  --out DIR   output folder (default results/paper)\n"
+                            "  --dt-ms X   time step of the simulations (default: the maneuvers')\n"
+                            "  --json      the summary as one JSON object on stdout";
+
+/* Paper, Table 2 (incremental mean of the measurements, and its FEM) and
+ * the modal results of "Dynamic loading test". */
+static const double paper_fem_loaded_mm = 0.5904, paper_fem_opposite_mm = 0.1070;
+static const double paper_meas_loaded_mm[2] = {0.61, 0.5875};    /* C1 sx, C2 dx */
+static const double paper_meas_opposite_mm[2] = {0.0675, 0.0575}; /* C1 dx, C2 sx */
+static const double paper_KT_Nmm_per_deg = 285000;
+static const double paper_bending_Hz = 41.8, paper_twisting_Hz = 46.5, paper_twist2_Hz = 102.2;
+
+typedef struct bench_side {
+  double loaded_mm, opposite_mm, KT;
+} bench_side;
+
+static void src_path(char *buf, size_t size, const char *rel) {
+  snprintf(buf, size, "%s/%s", KO_SOURCE_DIR, rel);
+}
+
+static ko_status bench(const ko_frame *f, const char *name, bench_side *out, ko_ctx *ctx) {
+  const ko_load_case *lc = ko_frame_find_case(f, name);
+  if (!lc || lc->torsion_node < 0 || lc->n_measure < 2)
+    return ko_fail(ctx, KO_ERR_INPUT, "the reference frame has no torsion case '%s' with two "
+                                      "measured points", name);
+  ko_static_result *r = NULL;
+  ko_status st = ko_static_solve(f, lc, &r, ctx);
+  if (st) return st;
+  out->loaded_mm = out->opposite_mm = 0;
+  for (size_t k = 0; k < lc->n_measure; k++) {
+    double dz = fabs(r->u_full[6 * (size_t)lc->measure[k] + 2]) * 1e3;
+    if (lc->measure[k] == lc->torsion_node) out->loaded_mm = dz;
+    else out->opposite_mm = dz;
+  }
+  out->KT = r->torsional_stiffness_Nmm_per_deg;
+  ko_static_result_destroy(&r);
+  return KO_OK;
+}
+
+typedef struct modes_summary {
+  double bending, twisting, twisting2;
+  size_t n_to_350;
+} modes_summary;
+
+static ko_status modes(const ko_frame *f, modes_summary *out, ko_ctx *ctx) {
+  ko_modes_options mo;
+  memset(&mo, 0, sizeof mo);
+  mo.eigs.max_hz = 350;
+  mo.eigs.count = 80;
+  ko_modes *m = NULL;
+  ko_status st = ko_modes_compute(f, &mo, &m, ctx);
+  if (st) return st;
+  out->bending = out->twisting = out->twisting2 = NAN;
+  out->n_to_350 = 0;
+  for (size_t k = m->n_rigid; k < m->n; k++) {
+    if (m->f_Hz[k] <= 350) out->n_to_350++;
+    if (m->type[k] == KO_MODE_BENDING && isnan(out->bending)) out->bending = m->f_Hz[k];
+    if (m->type[k] == KO_MODE_TWISTING) {
+      if (isnan(out->twisting)) out->twisting = m->f_Hz[k];
+      else if (isnan(out->twisting2)) out->twisting2 = m->f_Hz[k];
+    }
+  }
+  ko_modes_destroy(&m);
+  return KO_OK;
+}
+
+/* One sine run of kartopt beside the bicycle model. */
+typedef struct sine_cmp {
+  double amp_sw_deg, amp_wheel_deg;
+  double peak_r_ko, peak_r_bm, peak_ay_ko, peak_ay_bm; /* deg/s, g */
+  double rms_r, rms_ay;                                /* differences, deg/s, g */
+  ko_history hist;
+  double *r_bm, *ay_bm, *t, *r_ko, *ay_ko;
+} sine_cmp;
+
+static void sine_free(sine_cmp *s) {
+  ko_history_free(&s->hist);
+  ko_free(s->r_bm); ko_free(s->ay_bm); ko_free(s->t); ko_free(s->r_ko); ko_free(s->ay_ko);
+}
+
+static ko_status sine_run(const ko_vehicle *veh, const double C[4][4], const ko_maneuver *base,
+                          double scale, double dt_ms, sine_cmp *out, ko_ctx *ctx) {
+  ko_maneuver m = *base;
+  m.sine_amplitude_rad *= scale;
+  if (dt_ms > 0) m.sim.dt_s = dt_ms * 1e-3;
+  ko_sim *sim = NULL;
+  ko_metrics met;
+  ko_status st = ko_sim_create(veh, C, &sim, ctx);
+  if (!st) st = ko_sim_run(sim, &m, &met, &out->hist, ctx);
+  ko_sim_destroy(&sim);
+  if (st) return st;
+  /* the bicycle model's input: the mean road-wheel angle of the linkage */
+  double amp_wheel = m.sine_amplitude_rad;
+  if (m.steer_input == KO_STEER_AT_STEERING_WHEEL && m.sim.steer_model == KO_STEER_LINKAGE) {
+    double w[2];
+    if ((st = ko_steering_wheel_angles(&veh->steering, m.sine_amplitude_rad, w, ctx)))
+      return st;
+    amp_wheel = 0.5 * (w[0] + w[1]);
+  }
+  ko_bicycle bm;
+  ko_bicycle_from_vehicle(veh, m.speed0_m_per_s, &bm);
+  size_t n = out->hist.n_rows;
+  out->t = ko_calloc(ctx, n, sizeof(double));
+  out->r_bm = ko_calloc(ctx, n, sizeof(double));
+  out->ay_bm = ko_calloc(ctx, n, sizeof(double));
+  out->r_ko = ko_calloc(ctx, n, sizeof(double));
+  out->ay_ko = ko_calloc(ctx, n, sizeof(double));
+  if (!out->t || !out->r_bm || !out->ay_bm || !out->r_ko || !out->ay_ko) return ctx->status;
+  for (size_t i = 0; i < n; i++) {
+    out->t[i] = out->hist.data[i * KO_H_NCOLS + KO_H_T];
+    out->r_ko[i] = out->hist.data[i * KO_H_NCOLS + KO_H_R] / KO_DEG;
+    out->ay_ko[i] = out->hist.data[i * KO_H_NCOLS + KO_H_AY] / KO_G_M_PER_S2;
+  }
+  ko_bicycle_sine_response(&bm, amp_wheel, m.sine_period_s, m.sine_start_s, out->t, n,
+                           out->r_bm, out->ay_bm);
+  double sr = 0, sa = 0;
+  out->peak_r_ko = out->peak_r_bm = out->peak_ay_ko = out->peak_ay_bm = 0;
+  for (size_t i = 0; i < n; i++) {
+    out->r_bm[i] /= KO_DEG;
+    out->ay_bm[i] /= KO_G_M_PER_S2;
+    sr += pow(out->r_ko[i] - out->r_bm[i], 2);
+    sa += pow(out->ay_ko[i] - out->ay_bm[i], 2);
+    out->peak_r_ko = fmax(out->peak_r_ko, fabs(out->r_ko[i]));
+    out->peak_r_bm = fmax(out->peak_r_bm, fabs(out->r_bm[i]));
+    out->peak_ay_ko = fmax(out->peak_ay_ko, fabs(out->ay_ko[i]));
+    out->peak_ay_bm = fmax(out->peak_ay_bm, fabs(out->ay_bm[i]));
+  }
+  out->rms_r = sqrt(sr / (double)(n ? n : 1));
+  out->rms_ay = sqrt(sa / (double)(n ? n : 1));
+  out->amp_sw_deg = m.sine_amplitude_rad / KO_DEG;
+  out->amp_wheel_deg = amp_wheel / KO_DEG;
+  return KO_OK;
+}
+
+static ko_status sine_plot(const char *dir, sine_cmp s[2], ko_ctx *ctx) {
+  char path[4200], title[4][128];
+  ko_plot_series r0[2] = {{"kartopt", s[0].t, s[0].r_ko, s[0].hist.n_rows, KO_PLOT_LINE},
+                          {"linear bicycle", s[0].t, s[0].r_bm, s[0].hist.n_rows, KO_PLOT_LINE}};
+  ko_plot_series a0[2] = {{"kartopt", s[0].t, s[0].ay_ko, s[0].hist.n_rows, KO_PLOT_LINE},
+                          {"linear bicycle", s[0].t, s[0].ay_bm, s[0].hist.n_rows, KO_PLOT_LINE}};
+  ko_plot_series r1[2] = {{"kartopt", s[1].t, s[1].r_ko, s[1].hist.n_rows, KO_PLOT_LINE},
+                          {"linear bicycle", s[1].t, s[1].r_bm, s[1].hist.n_rows, KO_PLOT_LINE}};
+  ko_plot_series a1[2] = {{"kartopt", s[1].t, s[1].ay_ko, s[1].hist.n_rows, KO_PLOT_LINE},
+                          {"linear bicycle", s[1].t, s[1].ay_bm, s[1].hist.n_rows, KO_PLOT_LINE}};
+  snprintf(title[0], sizeof title[0], "Yaw rate, sine steer %.1f deg (steering wheel)",
+           s[0].amp_sw_deg);
+  snprintf(title[1], sizeof title[1], "Lateral acceleration, sine steer %.1f deg", s[0].amp_sw_deg);
+  snprintf(title[2], sizeof title[2], "Yaw rate, sine steer %.2f deg (linear range)",
+           s[1].amp_sw_deg);
+  snprintf(title[3], sizeof title[3], "Lateral acceleration, sine steer %.2f deg", s[1].amp_sw_deg);
+  ko_plot p[4] = {
+      {.title = title[0], .xlabel = "t (s)", .ylabel = "r (deg/s)", .series = r0, .n_series = 2},
+      {.title = title[1], .xlabel = "t (s)", .ylabel = "a_y (g)", .series = a0, .n_series = 2},
+      {.title = title[2], .xlabel = "t (s)", .ylabel = "r (deg/s)", .series = r1, .n_series = 2},
+      {.title = title[3], .xlabel = "t (s)", .ylabel = "a_y (g)", .series = a1, .n_series = 2}};
+  snprintf(path, sizeof path, "%s/sine_validation.png", dir);
+  return ko_plot_write_png(path, p, 4, 2, 2, ctx);
+}
+
+typedef struct findings {
+  int lift_only_stiff;  /* 1: only configs 1 and 2 lift the inner rear */
+  int stiff_higher_ay;  /* 2: configs 1 and 2 reach the higher peak a_y */
+  int lowest_is_3;      /* 3: the lowest peak a_y is config 3's */
+} findings;
+
+static findings check_findings(const ko_compare_row r[4]) {
+  findings f;
+  int lift[4];
+  for (int i = 0; i < 4; i++) lift[i] = r[i].met.inner_rear_lift_time_s > 0;
+  f.lift_only_stiff = lift[0] && lift[1] && !lift[2] && !lift[3];
+  double soft_max = fmax(r[2].met.peak_lateral_accel_g, r[3].met.peak_lateral_accel_g);
+  f.stiff_higher_ay = fmin(r[0].met.peak_lateral_accel_g, r[1].met.peak_lateral_accel_g) > soft_max;
+  int lowest = 0;
+  for (int i = 1; i < 4; i++)
+    if (r[i].met.peak_lateral_accel_g < r[lowest].met.peak_lateral_accel_g) lowest = i;
+  f.lowest_is_3 = lowest == 2;
+  return f;
+}
+
+static const char *yes(int v) { return v ? "reproduced" : "not reproduced"; }
+
+static int write_report(const char *dir, const bench_side b[2], const modes_summary *ms,
+                        const sine_cmp s[2], const ko_compare_row rows[4], const findings *fd) {
+  char path[4200];
+  snprintf(path, sizeof path, "%s/paper.md", dir);
+  FILE *md = fopen(path, "w");
+  if (!md) return -1;
+  fprintf(md,
+          "# The paper's results, rebuilt by `kartopt paper`\n\n"
+          "## Static bench test (paper Table 2, eq. 14)\n\n"
+          "| case | loaded side (mm) | opposite side (mm) | K_T (N mm/deg) |\n"
+          "|---|---|---|---|\n"
+          "| kartopt bench-left | %.4f | %.4f | %.0f |\n"
+          "| kartopt bench-right | %.4f | %.4f | %.0f |\n"
+          "| paper FEM | %.4f | %.4f | %.0f |\n"
+          "| paper measured C1 / C2 | %.4f / %.4f | %.4f / %.4f | |\n\n",
+          b[0].loaded_mm, b[0].opposite_mm, b[0].KT, b[1].loaded_mm, b[1].opposite_mm, b[1].KT,
+          paper_fem_loaded_mm, paper_fem_opposite_mm, paper_KT_Nmm_per_deg,
+          paper_meas_loaded_mm[0], paper_meas_loaded_mm[1], paper_meas_opposite_mm[0],
+          paper_meas_opposite_mm[1]);
+  fprintf(md,
+          "## Free-free modes of the bare frame\n\n"
+          "| mode | kartopt (Hz) | paper (Hz) | difference |\n|---|---|---|---|\n"
+          "| first out-of-plane bending | %.1f | %.1f | %+.1f %% |\n"
+          "| first twisting | %.1f | %.1f | %+.1f %% |\n"
+          "| second twisting | %.1f | %.1f | %+.1f %% |\n"
+          "| elastic modes up to 350 Hz | %zu | 37 | |\n\n",
+          ms->bending, paper_bending_Hz, 100 * (ms->bending / paper_bending_Hz - 1),
+          ms->twisting, paper_twisting_Hz, 100 * (ms->twisting / paper_twisting_Hz - 1),
+          ms->twisting2, paper_twist2_Hz, 100 * (ms->twisting2 / paper_twist2_Hz - 1),
+          ms->n_to_350);
+  fprintf(md,
+          "## Handling-model validation (paper Fig. 17)\n\n"
+          "Sine steer at 15 m/s, period 1 s; kartopt's full model (Magic Formula tires, "
+          "elastic load transfer, rear axle without differential) beside the linear bicycle "
+          "model's exact response with the same tires linearised at the static loads.\n\n"
+          "![sine validation](sine_validation.png)\n\n"
+          "| steering-wheel amplitude (deg) | road-wheel (deg) | peak r kartopt / bicycle "
+          "(deg/s) | peak a_y kartopt / bicycle (g) | rms difference r (deg/s) | rms "
+          "difference a_y (g) |\n|---|---|---|---|---|---|\n");
+  for (int i = 0; i < 2; i++)
+    fprintf(md, "| %.2f | %.2f | %.2f / %.2f | %.3f / %.3f | %.3f | %.4f |\n", s[i].amp_sw_deg,
+            s[i].amp_wheel_deg, s[i].peak_r_ko, s[i].peak_r_bm, s[i].peak_ay_ko,
+            s[i].peak_ay_bm, s[i].rms_r, s[i].rms_ay);
+  fprintf(md, "\n## Parametric study (paper Figs. 18-20)\n\n"
+              "The four configurations on `objectives/maneuvers/paper-corner.yaml`: "
+              "table in [compare.md](compare.md).\n\n"
+              "| config | K_T (N mm/deg) | peak a_y (g) | inner-rear lift (s) | lift (mm) | "
+              "min inner-rear load (N) |\n|---|---|---|---|---|---|\n");
+  for (int i = 0; i < 4; i++)
+    fprintf(md, "| %d | %.0f | %.3f | %.3f | %.2f | %.1f |\n", i + 1,
+            rows[i].hc.torsional_stiffness_Nmm_per_deg, rows[i].met.peak_lateral_accel_g,
+            rows[i].met.inner_rear_lift_time_s, rows[i].met.inner_rear_max_lift_m * 1e3,
+            rows[i].met.inner_rear_min_load_N);
+  fprintf(md,
+          "\n![lateral acceleration](lateral_accel.png)\n\n"
+          "![inner rear load](inner_rear_load.png)\n\n![trajectories](trajectory.png)\n\n"
+          "## The paper's findings\n\n"
+          "1. Only configurations 1 and 2 (the stiffer ones) lift the inner rear tire: %s.\n"
+          "2. Configurations 1 and 2 reach the higher lateral acceleration: %s.\n"
+          "3. The lowest peak lateral acceleration is configuration 3's, not the softest "
+          "(4): %s.\n",
+          yes(fd->lift_only_stiff), yes(fd->stiff_higher_ay), yes(fd->lowest_is_3));
+  int err = ferror(md);
+  err |= fclose(md) != 0;
+  return err ? -1 : 0;
+}
+
+static json_t *summary_json(const bench_side b[2], const modes_summary *ms, const sine_cmp s[2],
+                            const findings *fd, json_t *table) {
+  json_t *o = json_object(), *bj = json_array(), *sj = json_array();
+  for (int i = 0; i < 2; i++) {
+    json_t *x = json_object();
+    json_object_set_new(x, "case", json_string(i ? "bench-right" : "bench-left"));
+    json_object_set_new(x, "loaded_dz_mm", json_real(b[i].loaded_mm));
+    json_object_set_new(x, "opposite_dz_mm", json_real(b[i].opposite_mm));
+    json_object_set_new(x, "torsional_stiffness_Nmm_per_deg", json_real(b[i].KT));
+    json_array_append_new(bj, x);
+    json_t *y = json_object();
+    json_object_set_new(y, "amplitude_steering_wheel_deg", json_real(s[i].amp_sw_deg));
+    json_object_set_new(y, "amplitude_wheel_deg", json_real(s[i].amp_wheel_deg));
+    json_object_set_new(y, "peak_yaw_rate_deg_per_s", json_real(s[i].peak_r_ko));
+    json_object_set_new(y, "bicycle_peak_yaw_rate_deg_per_s", json_real(s[i].peak_r_bm));
+    json_object_set_new(y, "peak_lateral_accel_g", json_real(s[i].peak_ay_ko));
+    json_object_set_new(y, "bicycle_peak_lateral_accel_g", json_real(s[i].peak_ay_bm));
+    json_object_set_new(y, "rms_yaw_rate_difference_deg_per_s", json_real(s[i].rms_r));
+    json_object_set_new(y, "rms_lateral_accel_difference_g", json_real(s[i].rms_ay));
+    json_array_append_new(sj, y);
+  }
+  json_object_set_new(o, "bench", bj);
+  json_t *m = json_object();
+  json_object_set_new(m, "first_bending_Hz", isfinite(ms->bending) ? json_real(ms->bending) : json_null());
+  json_object_set_new(m, "first_twisting_Hz", isfinite(ms->twisting) ? json_real(ms->twisting) : json_null());
+  json_object_set_new(m, "second_twisting_Hz", isfinite(ms->twisting2) ? json_real(ms->twisting2) : json_null());
+  json_object_set_new(m, "elastic_modes_to_350_Hz", json_integer((json_int_t)ms->n_to_350));
+  json_object_set_new(o, "modes", m);
+  json_object_set_new(o, "sine_validation", sj);
+  json_object_set_new(o, "parametric", table);
+  json_t *f = json_object();
+  json_object_set_new(f, "only_stiff_configs_lift", json_boolean(fd->lift_only_stiff));
+  json_object_set_new(f, "stiff_configs_higher_peak_ay", json_boolean(fd->stiff_higher_ay));
+  json_object_set_new(f, "lowest_peak_ay_is_config3", json_boolean(fd->lowest_is_3));
+  json_object_set_new(o, "findings", f);
+  return o;
+}
+
+int ko_cmd_paper(int argc, char **argv) {
+  const char *out = "results/paper";
+  double dt_ms = 0;
+  int as_json = 0;
+  for (int i = 1; i < argc; i++) {
+    if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
+      printf("usage: %s\n\n%s\n", usage, ko_cmd_paper_summary);
+      return 0;
+    } else if (!strcmp(argv[i], "--json")) {
+      as_json = 1;
+    } else if (!strcmp(argv[i], "--out") && i + 1 < argc) {
+      out = argv[++i];
+    } else if (!strcmp(argv[i], "--dt-ms") && i + 1 < argc) {
+      if (ko_cli_parse_double(argv[++i], &dt_ms) || !(dt_ms > 0))
+        return ko_cli_usage_error(argv[0], usage, "--dt-ms needs a positive number");
+    } else {
+      return ko_cli_usage_error(argv[0], usage, "unknown argument '%s'", argv[i]);
+    }
+  }
+  char kart[2048], sine_path[2048], corner_path[2048], cfg[4][2048];
+  src_path(kart, sizeof kart, "frames/paper-kart.yaml");
+  src_path(sine_path, sizeof sine_path, "objectives/maneuvers/paper-sine.yaml");
+  src_path(corner_path, sizeof corner_path, "objectives/maneuvers/paper-corner.yaml");
+  const char *cfgp[4];
+  for (int i = 0; i < 4; i++) {
+    char rel[64];
+    snprintf(rel, sizeof rel, "frames/paper-config%d.yaml", i + 1);
+    src_path(cfg[i], sizeof cfg[i], rel);
+    cfgp[i] = cfg[i];
+  }
+
+  ko_ctx ctx;
+  ko_ctx_init(&ctx);
+  ko_frame *frame = NULL;
+  ko_vehicle veh;
+  ko_hub_compliance hc;
+  ko_maneuver sine, corner;
+  bench_side b[2];
+  modes_summary ms;
+  sine_cmp s[2];
+  ko_compare_row rows[4];
+  memset(s, 0, sizeof s);
+  memset(rows, 0, sizeof rows);
+  ko_compare_options copt = {.dt_ms = dt_ms, .plots = 1};
+  int rc = 0;
+  if (ko_cli_mkdirs(out)) {
+    fprintf(stderr, "kartopt paper: cannot create %s\n", out);
+    return 2;
+  }
+  int tty = ko_cli_is_tty();
+#define STEP(msg) fprintf(stderr, tty ? "\r\033[K[paper] %s" : "[paper] %s\n", msg)
+  STEP("bench test");
+  if (ko_cli_load_frame(kart, &frame, &ctx) || bench(frame, "bench-left", &b[0], &ctx) ||
+      bench(frame, "bench-right", &b[1], &ctx)) goto fail;
+  STEP("free-free modes");
+  if (modes(frame, &ms, &ctx)) goto fail;
+  STEP("sine-steer validation");
+  if (ko_io_read_vehicle(kart, frame, &veh, &ctx) || ko_fem_condense(frame, &hc, &ctx) ||
+      ko_io_read_maneuver(sine_path, &sine, &ctx) ||
+      sine_run(&veh, (const double(*)[4])hc.C_m_per_N, &sine, 1.0, dt_ms, &s[0], &ctx) ||
+      sine_run(&veh, (const double(*)[4])hc.C_m_per_N, &sine, 0.1, dt_ms, &s[1], &ctx) ||
+      sine_plot(out, s, &ctx)) goto fail;
+  STEP("parametric study of the four configurations");
+  if (ko_io_read_maneuver(corner_path, &corner, &ctx) ||
+      ko_compare_run(cfgp, 4, &corner, &copt, rows, &ctx) ||
+      ko_compare_write(out, rows, 4, &corner, &copt, &ctx)) goto fail;
+  if (tty) fprintf(stderr, "\r\033[K");
+  findings fd = check_findings(rows);
+  if (write_report(out, b, &ms, s, rows, &fd)) {
+    fprintf(stderr, "kartopt paper: cannot write %s/paper.md\n", out);
+    rc = 2;
+    goto done;
+  }
+  json_t *summary = summary_json(b, &ms, s, &fd, ko_compare_json(rows, 4, &corner));
+  {
+    char path[4200];
+    snprintf(path, sizeof path, "%s/paper.json", out);
+    if (json_dump_file(summary, path, JSON_INDENT(2) | JSON_REAL_PRECISION(12))) {
+      fprintf(stderr, "kartopt paper: cannot write %s\n", path);
+      rc = 2;
+    }
+  }
+  if (as_json) {
+    rc = ko_cli_print_json(summary);
+  } else {
+    json_decref(summary);
+    printf("bench test: loaded %.4f mm, opposite %.4f mm, K_T %.0f N mm/deg (paper 0.5904, "
+           "0.1070, 285000)\n", b[0].loaded_mm, b[0].opposite_mm, b[0].KT);
+    printf("modes: bending %.1f Hz, twisting %.1f Hz, second twisting %.1f Hz (paper 41.8, "
+           "46.5, 102.2)\n", ms.bending, ms.twisting, ms.twisting2);
+    printf("findings: (1) %s, (2) %s, (3) %s\n", yes(fd.lift_only_stiff),
+           yes(fd.stiff_higher_ay), yes(fd.lowest_is_3));
+    printf("report in %s/paper.md\n", out);
+  }
+  goto done;
+fail:
+  if (tty) fprintf(stderr, "\r\033[K");
+  rc = ko_cli_fail(argv[0], &ctx);
+done:
+#undef STEP
+  for (int i = 0; i < 2; i++) sine_free(&s[i]);
+  ko_compare_rows_free(rows, 4);
+  ko_frame_destroy(&frame);
+  return rc;
+}
