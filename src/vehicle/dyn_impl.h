@@ -60,6 +60,7 @@ ko_status ko_dyn_steer(const ko_sim *s, const ko_sim_options *opt, const ko_comm
 /* Which phase a sample belongs to: index into the phases, or -1. */
 typedef struct ko_track_pos {
   double station_m, offset_m; /* CG along the path and left of it */
+  double kinematic_steer_rad; /* circle: wheelbase / the CG's radius */
 } ko_track_pos;
 /* Number of phases the run reports and their names/roles (table: the file's
  * phases; corner: entry, cornering, exit; sine, circle: one). */

@@ -144,8 +144,12 @@ size_t ko_man_phases(const ko_maneuver *m, ko_phase *out) {
 int ko_man_phase_of(const ko_maneuver *m, double t, const ko_track_pos *tp) {
   switch (m->kind) {
   case KO_MANEUVER_TABLE:
+    /* windows [t0, t1): a shared boundary belongs to the later phase; the
+     * end of the last window still counts */
     for (size_t i = 0; i < m->n_phases; i++)
-      if (t >= m->phases[i].t0_s - 1e-12 && t <= m->phases[i].t1_s + 1e-12) return (int)i;
+      if (t >= m->phases[i].t0_s - 1e-9 && t < m->phases[i].t1_s - 1e-9) return (int)i;
+    for (size_t i = 0; i < m->n_phases; i++)
+      if (fabs(t - m->phases[i].t1_s) <= 1e-9) return (int)i;
     return -1;
   case KO_MANEUVER_CORNER: {
     double s1 = m->path.entry_m, s2 = s1 + m->path.radius_m * fabs(m->path.angle_rad);
@@ -198,7 +202,7 @@ static void rear_axle_xy(const ko_sim *s, const double *x, double out[2]) {
 void ko_man_command(const ko_sim *s, const ko_maneuver *m, double vc, double t,
                     const double *x, ko_command *cmd, ko_track_pos *tp) {
   cmd->steer_input = m->steer_input;
-  tp->station_m = tp->offset_m = 0.0;
+  tp->station_m = tp->offset_m = tp->kinematic_steer_rad = 0.0;
   double vx = x[KO_S_VX];
   switch (m->kind) {
   case KO_MANEUVER_SINE: {
@@ -241,6 +245,7 @@ void ko_man_command(const ko_sim *s, const ko_maneuver *m, double vc, double t,
     double a = atan2(x[KO_S_X], R - x[KO_S_Y]);
     tp->station_m = R * a;
     tp->offset_m = R - rho;
+    tp->kinematic_steer_rad = rho > 0 ? s->wheelbase_m / rho : 0.0;
     rear_axle_xy(s, x, ra);
     double ar = atan2(ra[0], R - ra[1]);
     double ld = fmax(m->preview_min_m, m->preview_time_s * fabs(vx));

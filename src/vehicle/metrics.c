@@ -121,7 +121,7 @@ void ko_met_sample(ko_metrics *met, ko_met_acc *acc, const ko_maneuver *m, int p
     if (fabs(tp->offset_m) <= m->circle_max_offset_m && ayg > met->max_lateral_accel_g)
       met->max_lateral_accel_g = ayg;
     if (ay >= m->fit_ay_lo_m_per_s2 && ay <= m->fit_ay_hi_m_per_s2) {
-      double d = 0.5 * (ev->wheel_rad[0] + ev->wheel_rad[1]);
+      double d = 0.5 * (ev->wheel_rad[0] + ev->wheel_rad[1]) - tp->kinematic_steer_rad;
       acc->sx += ay;
       acc->sy += d;
       acc->sxx += ay * ay;

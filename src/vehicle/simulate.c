@@ -128,6 +128,18 @@ static ko_status check_maneuver(const ko_maneuver *m, ko_ctx *ctx) {
   return KO_OK;
 }
 
+/* The sample of an intermediate stage where the run stopped (rollover). */
+static void stage_record(ko_metrics *met, ko_met_acc *acc, const ko_maneuver *m,
+                         ko_history *hist, double t, const double *xs, const ko_command *cmd,
+                         const ko_eval *ev, const ko_track_pos *tp) {
+  ko_met_sample(met, acc, m, ko_man_phase_of(m, t, tp), t, 0.0, xs, ev, tp);
+  if (hist) {
+    ko_ctx c;
+    ko_ctx_init(&c);
+    ko_hist_append(hist, t, xs, cmd, ev, tp, &c); /* out of memory: the row is left out */
+  }
+}
+
 /* One run.  vc: corner speed (closed loop).  stop_off_track: end the run as
  * soon as the CG leaves the track (bisection probes). */
 static ko_status run_once(ko_sim *s, const ko_maneuver *m, double vc, int stop_off_track,
@@ -201,17 +213,26 @@ static ko_status run_once(ko_sim *s, const ko_maneuver *m, double vc, int stop_o
       ko_man_command(s, m, vc, t + 0.5 * dt, xs, &cmd, &tps);
       memcpy(lag_copy, a_lag, sizeof lag_copy);
       st = ko_dyn_eval(s, &opt, paper, xs, &cmd, opt.lag ? lag_copy : a_guess, k2, &evs, ctx);
-      if (st) break;
+      if (st) {
+        if (st == KO_ERR_ROLLOVER) stage_record(met, &acc, m, hist, t + 0.5 * dt, xs, &cmd, &evs, &tps);
+        break;
+      }
       for (int i = 0; i < KO_NSTATE; i++) xs[i] = x[i] + 0.5 * dt * k2[i];
       ko_man_command(s, m, vc, t + 0.5 * dt, xs, &cmd, &tps);
       memcpy(lag_copy, a_lag, sizeof lag_copy);
       st = ko_dyn_eval(s, &opt, paper, xs, &cmd, opt.lag ? lag_copy : a_guess, k3, &evs, ctx);
-      if (st) break;
+      if (st) {
+        if (st == KO_ERR_ROLLOVER) stage_record(met, &acc, m, hist, t + 0.5 * dt, xs, &cmd, &evs, &tps);
+        break;
+      }
       for (int i = 0; i < KO_NSTATE; i++) xs[i] = x[i] + dt * k3[i];
       ko_man_command(s, m, vc, t + dt, xs, &cmd, &tps);
       memcpy(lag_copy, a_lag, sizeof lag_copy);
       st = ko_dyn_eval(s, &opt, paper, xs, &cmd, opt.lag ? lag_copy : a_guess, k4, &evs, ctx);
-      if (st) break;
+      if (st) {
+        if (st == KO_ERR_ROLLOVER) stage_record(met, &acc, m, hist, t + dt, xs, &cmd, &evs, &tps);
+        break;
+      }
       for (int i = 0; i < KO_NSTATE; i++)
         x[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
     }
