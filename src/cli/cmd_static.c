@@ -106,6 +106,13 @@ int ko_cmd_static(int argc, char **argv) {
     return ko_cli_fail("static", &ctx);
   }
   double seconds = ko_seconds() - t0;
+  double frame_mass = 0, *gm = ko_calloc(&ctx, f->n_groups + 1, sizeof *gm);
+  if (!gm || ko_frame_group_masses(f, gm, &frame_mass, &ctx)) {
+    ko_free(gm);
+    ko_static_result_destroy(&r);
+    ko_frame_destroy(&f);
+    return ko_cli_fail("static", &ctx);
+  }
   double load = lc->torsion_node >= 0 ? r->torsion_load_N
                                       : sqrt(r->load_sum_N[0] * r->load_sum_N[0] +
                                              r->load_sum_N[1] * r->load_sum_N[1] +
@@ -148,6 +155,11 @@ int ko_cmd_static(int argc, char **argv) {
     json_object_set_new(o, "max_von_mises_group", json_string(group));
     json_object_set_new(o, "max_von_mises_element", json_integer(r->max_von_mises_element));
     json_object_set_new(o, "reaction_sum_N", vec3_json(r->reaction_sum_N, 1.0));
+    json_t *jg = json_object();
+    for (size_t g = 0; g < f->n_groups; g++)
+      json_object_set_new(jg, f->groups[g].name, json_real(gm[g]));
+    json_object_set_new(o, "frame_mass_kg", json_real(frame_mass));
+    json_object_set_new(o, "group_mass_kg", jg);
     json_object_set_new(o, "seconds", json_real(seconds));
     rc = ko_cli_print_json(o);
   } else {
@@ -168,8 +180,10 @@ int ko_cmd_static(int argc, char **argv) {
     printf("  peak von Mises stress %.2f MPa in member %s (group %s, element %ld)\n",
            r->max_von_mises_Pa / KO_MPA, member[0] ? member : "?", group,
            r->max_von_mises_element);
+    printf("  frame mass %.3f kg\n", frame_mass);
     rc = 0;
   }
+  ko_free(gm);
   ko_static_result_destroy(&r);
   ko_frame_destroy(&f);
   return rc;

@@ -66,6 +66,15 @@ long ko_fem_reduced_index(const ko_fem *fem, size_t full_dof) {
   if (full_dof >= fem->n_full || fem->dependent[full_dof]) return -1;
   return fem->red_of[full_dof];
 }
+int ko_fem_dof_in_model(const ko_fem *fem, size_t full_dof) {
+  if (full_dof >= fem->n_full) return 0;
+  for (size_t k = fem->t_ptr[full_dof]; k < fem->t_ptr[full_dof + 1]; k++) {
+    int p = fem->t_prim[k];
+    long r = fem->red_of[p];
+    if (fem->fixed[p] || (r >= 0 && fem->red_active[r])) return 1;
+  }
+  return 0;
+}
 double ko_fem_assemble_seconds(const ko_fem *fem) { return fem->t_assemble; }
 double ko_fem_factor_seconds(const ko_fem *fem) { return fem->t_factor; }
 

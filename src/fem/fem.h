@@ -339,6 +339,10 @@ ko_status ko_fem_solve_reduced(ko_fem *fem, size_t nrhs, const double *b_red, do
 /* Reduced index of full DOF 6*node+dof, or -1 when it is fixed, dependent,
  * or not part of the model. */
 long ko_fem_reduced_index(const ko_fem *fem, size_t full_dof);
+/* 1 when full DOF full_dof is in the model after the last assembly: fixed,
+ * or tied to a reduced DOF that a present element reaches; 0 when a load
+ * there would go nowhere (a node on a switched-off member, an unused node). */
+int ko_fem_dof_in_model(const ko_fem *fem, size_t full_dof);
 /* Reactions at the supported DOFs (N, N m; zero elsewhere), r = T0^T (K u - f)
  * with T0 the constraint map onto all independent DOFs (docs/fem.md 3).
  * u_full from ko_fem_solve, f_full the applied loads. */

@@ -53,6 +53,22 @@ ko_status ko_static_solve(const ko_frame *f, const ko_load_case *lc, ko_static_r
   ko_fem_options opt = {.supports = lc->supports, .n_supports = lc->n_supports, .bare = lc->bare};
   st = ko_fem_create(f, &opt, &fem, ctx);
   if (!st) st = ko_fem_assemble(fem, f, ctx);
+  for (size_t k = 0; !st && k < lc->n_loads; k++)
+    for (int d = 0; d < 6; d++) {
+      size_t i = 6 * (size_t)lc->loads[k].node + (size_t)d;
+      if (lc->loads[k].f[d] != 0.0 && !ko_fem_dof_in_model(fem, i)) {
+        static const char *const dn[6] = {"tx", "ty", "tz", "rx", "ry", "rz"};
+        const char *pn = "";
+        for (size_t q = 0; q < f->n_points; q++)
+          if (f->points[q].node == lc->loads[k].node) { pn = f->points[q].name; break; }
+        st = ko_fail(ctx, KO_ERR_INPUT,
+                     "load case '%s': a load on node %d%s%s%s, DOF %s, which no present "
+                     "element or link carries",
+                     lc->name, lc->loads[k].node, pn[0] ? " (point '" : "", pn,
+                     pn[0] ? "')" : "", dn[d]);
+        break;
+      }
+    }
   if (!st) st = ko_fem_factor(fem, ctx);
   if (!st) st = ko_fem_solve(fem, f_full, r->u_full, ctx);
   if (!st) st = ko_fem_reactions(fem, f, r->u_full, f_full, r->reaction_full, ctx);

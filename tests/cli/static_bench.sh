@@ -70,6 +70,7 @@ assert abs(r[0]) < 1e-8 and abs(r[1]) < 1e-8 and abs(r[2] - 100.0) < 1e-8, r
 sig = F * L * ro / I; tau = F * b * ro / J + F / As
 close(d["max_von_mises_MPa"], math.sqrt(sig**2 + 3 * tau**2) / 1e6, 1e-6)
 assert d["max_von_mises_member"] == "front_half", d["max_von_mises_member"]
+close(d["frame_mass_kg"], 7850 * A * 1.05, 1e-9)
 PY
 
 # a missing case is bad usage (exit 2) and names the cases there are

@@ -293,6 +293,20 @@ static void test_optional(void) {
   free(fv);
   free(u);
   ko_fem_destroy(&fem);
+  /* a load on the switched-off branch goes nowhere: an input error */
+  f->groups[gi].present = 0;
+  ko_load_case *lc = NULL;
+  ko_frame_add_case(f, "on-bar", &lc, &ctx);
+  lc->torsion_node = -1;
+  ko_case_add_support(lc, n0, KO_DOF_ALL, &ctx);
+  ko_case_add_load(lc, n2, (double[6]){0, 0, P, 0, 0, 0}, &ctx);
+  ko_frame_add_point(f, "bar_corner", n2, &ctx);
+  ko_static_result *r = NULL;
+  ko_ctx c2;
+  ko_ctx_init(&c2);
+  KO_CHECK(ko_static_solve(f, lc, &r, &c2) == KO_ERR_INPUT);
+  KO_CHECK(strstr(c2.message, "'bar_corner'") && strstr(c2.message, "DOF tz"));
+  KO_CHECK(r == NULL);
   ko_frame_destroy(&f);
 }
 
