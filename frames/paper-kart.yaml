@@ -1,0 +1,142 @@
+# The reference kart: a frame modelled on the paper's (Fig. 2-3, Table 1,
+# Table 2); docs/paper-kart.md says how each dimension was chosen and what
+# the bench test and the modes give.  Format: docs/frame-format.md.
+# Axes: x forward from the front axle line, y left, z up from the ground; mm.
+# Wheelbase 1095, front track 960, rear track 1160 (hub centres), tire radius
+# 139 (hub height), CG 625 behind the front axle at 246 above the ground.
+name: paper-kart
+description: >-
+  Principal structure of 32x2 mm tube (one closed loop with 12 bends, the
+  stub-axle parts raised), cross tubes, seat/steering/axle brackets, rear
+  axle 45x3 mm in two bearings, optional rear stiffening bar.
+mesh: {element_length_mm: 18}
+groups:
+  main: {od_mm: 32, t_mm: 2}                  # principal structure and cross tubes
+  axle: {od_mm: 45, t_mm: 3}                  # rear axle
+  rear_bar: {od_mm: 30, t_mm: 2, optional: true}   # rear stiffening bar
+  stub_brackets: {od_mm: 25}                     # kingpin brackets (solid)
+  bearing_brackets: {b_mm: 80, h_mm: 8}          # plates, b fore-aft, h along the axle
+  seat_struts: {od_mm: 20, t_mm: 2}
+  steering_bracket: {od_mm: 20, t_mm: 2}
+  bumper_mounts: {od_mm: 22}                      # front bumper mounting bars (solid)
+points:
+  nose_l: [240, 170, 40]
+  nose_r: [240, -170, 40]
+  k1_l: [40, 314, 75]
+  k1_r: [40, -314, 75]
+  k2_l: [-40, 314, 75]
+  k2_r: [-40, -314, 75]
+  p4_l: [-400, 250, 40]
+  p4_r: [-400, -250, 40]
+  p5_l: [-900, 350, 40]
+  p5_r: [-900, -350, 40]
+  p6_l: [-1250, 350, 40]
+  p6_r: [-1250, -350, 40]
+  rear_c: [-1250, 0, 40]
+  rear_l: [-1250, 200, 40]
+  rear_r: [-1250, -200, 40]
+  bumper_root_l: [240, 100, 40]
+  bumper_root_r: [240, -100, 40]
+  bumper_mount_l: [360, 100, 40]
+  bumper_mount_r: [360, -100, 40]
+  stub_l: [0, 314, 75]
+  stub_r: [0, -314, 75]
+  kingpin_l: [0, 400, 100]
+  kingpin_r: [0, -400, 100]
+  front_x_l: [-220, 282, 57.5]
+  front_x_r: [-220, -282, 57.5]
+  seat_f_l: [-525, 275, 40]
+  seat_f_r: [-525, -275, 40]
+  seat_r_l: [-775, 325, 40]
+  seat_r_r: [-775, -325, 40]
+  seat_top_f_l: [-525, 215, 140]
+  seat_top_f_r: [-525, -215, 140]
+  seat_top_r_l: [-775, 265, 140]
+  seat_top_r_r: [-775, -265, 140]
+  steer_base: [-220, 0, 57.5]
+  steer_top: [-320, 0, 330]
+  engine_f: [-950, -350, 40]
+  engine_r: [-1050, -350, 40]
+  bearing_rail_l: [-1095, 350, 40]
+  bearing_rail_r: [-1095, -350, 40]
+  bearing_top_l: [-1095, 350, 110]
+  bearing_top_r: [-1095, -350, 110]
+  bearing_l: [-1095, 350, 139]
+  bearing_r: [-1095, -350, 139]
+  bar_l: [-1140, 350, 40]
+  bar_r: [-1140, -350, 40]
+  hub_fl: [0, 480, 139]
+  hub_fr: [0, -480, 139]
+  hub_rl: [-1095, 580, 139]
+  hub_rr: [-1095, -580, 139]
+  body: [-625, 0, 246]
+tubes:
+  # principal structure: one closed loop, 12 bends of radius 100 mm
+  - name: loop
+    group: main
+    path: [rear_c, p6_l, p5_l, p4_l, k2_l, k1_l, nose_l, nose_r, k1_r, k2_r, p4_r, p5_r, p6_r, rear_c]
+    bend_radius_mm: 100.0
+  - {name: front_cross, group: main, from: front_x_l, to: front_x_r}
+  - {name: seat_cross_f, group: main, from: seat_f_l, to: seat_f_r}
+  - {name: seat_cross_r, group: main, from: seat_r_l, to: seat_r_r}
+  - {name: kingpin_bracket_l, group: stub_brackets, from: stub_l, to: kingpin_l}
+  - {name: kingpin_bracket_r, group: stub_brackets, from: stub_r, to: kingpin_r}
+  - {name: bearing_bracket_l, group: bearing_brackets, from: bearing_rail_l, to: bearing_top_l}
+  - {name: bearing_bracket_r, group: bearing_brackets, from: bearing_rail_r, to: bearing_top_r}
+  - {name: seat_strut_fl, group: seat_struts, from: seat_f_l, to: seat_top_f_l}
+  - {name: seat_strut_rl, group: seat_struts, from: seat_r_l, to: seat_top_r_l}
+  - {name: seat_strut_fr, group: seat_struts, from: seat_f_r, to: seat_top_f_r}
+  - {name: seat_strut_rr, group: seat_struts, from: seat_r_r, to: seat_top_r_r}
+  - {name: bumper_mount_l, group: bumper_mounts, from: bumper_root_l, to: bumper_mount_l}
+  - {name: bumper_mount_r, group: bumper_mounts, from: bumper_root_r, to: bumper_mount_r}
+  # brackets: kingpins (stub axles), axle bearings, seat, steering column, bumper
+  - {name: steering_bracket, group: steering_bracket, from: steer_base, to: steer_top}
+  - {name: rear_bar, group: rear_bar, from: bar_l, to: bar_r}
+  - {name: axle, group: axle, from: hub_rl, to: hub_rr}
+links:
+  # spindles: hub centre rigidly on the kingpin; bearings: axle rigidly in the
+  # bearing housing on top of each bracket (all six DOFs: the chain and brake
+  # hold the axle spin in a static analysis)
+  - {name: spindle_fl, independent: kingpin_l, dependent: [hub_fl]}
+  - {name: spindle_fr, independent: kingpin_r, dependent: [hub_fr]}
+  - {name: bearing_l, independent: bearing_top_l, dependent: [bearing_l]}
+  - {name: bearing_r, independent: bearing_top_r, dependent: [bearing_r]}
+# the driver/engine mass body: a rigid spider to the seat, engine and steering mounts
+body:
+  point: body
+  attach: [seat_top_f_l, seat_top_f_r, seat_top_r_l, seat_top_r_r, engine_f, engine_r, steer_base, steer_top]
+masses:
+  # driver + engine + seat + wheels: Table 1 mass 135 kg less the 15.9 kg of frame tubes
+  - {name: driver_engine, at: body, mass_kg: 119, inertia_kg_m2: [5, 8, 8.6]}
+cases:
+  # The static bench test (paper Table 2, eq. 14): rear end held at the rear
+  # cross tube and under the axle bearings, front pinned through the two bumper
+  # mounting bars, 98.1 N down at one stub-axle mounting point, then the other;
+  # dx/sx are the right/left stub-axle points, b = 314 mm.  The frame alone
+  # (bare): the driver/engine spider is left out, as on the bench.
+  bench-left:
+    bare: true
+    supports:
+      - {at: rear_l, dofs: 123}
+      - {at: rear_r, dofs: 13}
+      - {at: bearing_rail_l, dofs: 3}
+      - {at: bearing_rail_r, dofs: 3}
+      - {at: bumper_mount_l, dofs: 3}
+      - {at: bumper_mount_r, dofs: 3}
+    loads:
+      - {at: stub_l, force_N: [0, 0, -98.1]}
+    measure: {sx: stub_l, dx: stub_r}
+    torsion: {at: stub_l, lever_arm_mm: 314}
+  bench-right:
+    bare: true
+    supports:
+      - {at: rear_l, dofs: 123}
+      - {at: rear_r, dofs: 13}
+      - {at: bearing_rail_l, dofs: 3}
+      - {at: bearing_rail_r, dofs: 3}
+      - {at: bumper_mount_l, dofs: 3}
+      - {at: bumper_mount_r, dofs: 3}
+    loads:
+      - {at: stub_r, force_N: [0, 0, -98.1]}
+    measure: {sx: stub_l, dx: stub_r}
+    torsion: {at: stub_r, lever_arm_mm: 314}
