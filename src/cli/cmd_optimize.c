@@ -13,6 +13,7 @@
 #include "cli/cli.h"
 #include "io/io.h"
 #include "optim/optim.h"
+#include "vehicle/vehicle.h"
 
 const char ko_cmd_optimize_summary[] = "NLopt run of a problem file, run database, best design";
 
@@ -153,15 +154,24 @@ out:
   return s;
 }
 
-static ko_status ko_cli_kart_evaluator(const ko_problem *p, ko_evaluator **ev, ko_ctx *ctx) {
-  (void)ev;
-  return ko_fail_at(ctx, KO_ERR_INPUT, p->path, 0, 0, "model",
-                    "the kart model is not integrated in this build yet");
+/* The kart model: frame, vehicle data (the frame file's vehicle block, or
+ * the file the problem names) and maneuvers read here, the evaluator built
+ * in src/optim. */
+static ko_status kart_evaluator(const ko_problem *p, ko_evaluator **ev, ko_ctx *ctx) {
+  ko_frame *frame = NULL;
+  ko_vehicle veh;
+  static ko_maneuver man[4];
+  ko_status s = ko_io_read_kart_inputs(p, &frame, &veh, man, ctx);
+  if (s) return s;
+  ko_kart_inputs in = {frame, &veh, man, p->n_maneuvers};
+  s = ko_kart_evaluator_create(p, &in, ev, ctx);
+  ko_frame_destroy(&frame);
+  return s;
 }
 
 static ko_status make_evaluator(const ko_problem *p, ko_evaluator **ev, ko_ctx *ctx) {
   if (p->model == KO_MODEL_ANALYTIC) return ko_analytic_evaluator_create(p, ev, ctx);
-  return ko_cli_kart_evaluator(p, ev, ctx);
+  return kart_evaluator(p, ev, ctx);
 }
 
 int ko_cmd_optimize(int argc, char **argv) {

@@ -87,6 +87,13 @@ ko_status ko_io_read_problem(const char *path, struct ko_problem **out, ko_ctx *
  * comment goes in a header line. */
 ko_status ko_io_write_design(const char *path, const struct ko_problem *p, size_t sub,
                              const double *x, const char *comment, ko_ctx *ctx);
+/* Reads the frame (YAML or BDF; caller destroys *frame), the vehicle data
+ * and the p->n_maneuvers maneuvers (man[4]) a kart problem names, with its
+ * maneuver_settings applied. */
+struct ko_maneuver;
+ko_status ko_io_read_kart_inputs(const struct ko_problem *p, ko_frame **frame,
+                                 struct ko_vehicle *veh, struct ko_maneuver *man,
+                                 ko_ctx *ctx);
 
 /* ===== Maneuver files (objectives/maneuvers/NAME.yaml) ====================
  * Reads a maneuver (kind sine, table, corner or circle, and its solver

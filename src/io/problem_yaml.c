@@ -12,6 +12,7 @@
 #include "io/io.h"
 #include "io/yaml_impl.h"
 #include "optim/optim.h"
+#include "vehicle/vehicle.h"
 
 /* N m/rad per N mm/deg */
 #define KO_NMM_PER_DEG (1e-3 / KO_DEG)
@@ -355,7 +356,7 @@ static ko_status read_algorithm(ko_problem *p, const ko_ynode *n, ko_ctx *ctx) {
 static ko_status read_root(ko_problem *p, const ko_ynode *root, ko_sha256 *h, ko_ctx *ctx) {
   static const char *const keys[] = {
       "name", "model", "function", "delay_ms", "fail_above", "frame", "vehicle", "maneuver",
-      "maneuvers", "regulations", "variables", "switches", "objective", "constraints",
+      "maneuvers", "maneuver_settings", "regulations", "variables", "switches", "objective", "constraints",
       "algorithm", "failure_penalty", "constraint_tol", NULL};
   ko_status st;
   if ((st = ko_yaml_expect_map(root, keys, ctx))) return st;
@@ -416,6 +417,15 @@ static ko_status read_root(ko_problem *p, const ko_ynode *root, ko_sha256 *h, ko
       p->n_maneuvers = cnt;
     }
     if ((st = ko_yaml_opt_bool(root, "regulations", &p->regulations, ctx))) return st;
+    ko_ynode msn;
+    if (ko_yaml_get(root, "maneuver_settings", &msn)) {
+      static const char *const mkeys[] = {"dt_ms", "speed_tol_m_per_s", NULL};
+      if ((st = ko_yaml_expect_map(&msn, mkeys, ctx)) ||
+          (st = ko_yaml_opt_number(&msn, "dt_ms", 1e-3, KO_Y_POSITIVE, &p->man_dt_s, ctx)) ||
+          (st = ko_yaml_opt_number(&msn, "speed_tol_m_per_s", 1, KO_Y_POSITIVE,
+                                   &p->man_speed_tol_m_per_s, ctx)))
+        return st;
+    }
   }
   /* variables */
   if ((st = ko_yaml_require(root, "variables", &n, ctx))) return st;
@@ -557,4 +567,31 @@ ko_status ko_io_write_design(const char *path, const struct ko_problem *p, size_
   if (fclose(f) != 0 || bad)
     return ko_fail_at(ctx, KO_ERR_IO, path, 0, 0, NULL, "write error");
   return KO_OK;
+}
+
+static int has_suffix(const char *s, const char *suf) {
+  size_t n = strlen(s), m = strlen(suf);
+  return n >= m && !strcmp(s + n - m, suf);
+}
+
+/* Reads what a kart problem names: the frame (YAML or Nastran BDF), the
+ * vehicle block (of the problem's `vehicle` file, else of the frame file)
+ * and the maneuvers, with maneuver_settings applied. */
+ko_status ko_io_read_kart_inputs(const struct ko_problem *p, ko_frame **frame,
+                                 struct ko_vehicle *veh, struct ko_maneuver *man,
+                                 ko_ctx *ctx) {
+  *frame = NULL;
+  ko_status s = has_suffix(p->frame_path, ".bdf") || has_suffix(p->frame_path, ".dat")
+                    ? ko_io_read_bdf(p->frame_path, frame, ctx)
+                    : ko_io_read_frame(p->frame_path, frame, ctx);
+  if (s) return s;
+  s = ko_io_read_vehicle(p->vehicle_path[0] ? p->vehicle_path : p->frame_path, *frame, veh,
+                         ctx);
+  for (size_t i = 0; !s && i < p->n_maneuvers; i++) {
+    s = ko_io_read_maneuver(p->maneuver_paths[i], &man[i], ctx);
+    if (!s && p->man_dt_s > 0) man[i].sim.dt_s = p->man_dt_s;
+    if (!s && p->man_speed_tol_m_per_s > 0) man[i].speed_tol_m_per_s = p->man_speed_tol_m_per_s;
+  }
+  if (s) ko_frame_destroy(frame);
+  return s;
 }
