@@ -12,6 +12,10 @@ option(KO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" 
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
+# Debug (and the sanitizer build) optimises like Release so that GCC's
+# flow-based warnings (maybe-uninitialized, format-truncation), which CI
+# treats as errors, show in every build.
+set(CMAKE_C_FLAGS_DEBUG "-g -O2 -fno-omit-frame-pointer")
 
 # Same results across machines: no fused multiply-add contraction.
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -ffp-contract=off)
