@@ -1,0 +1,21 @@
+# Smoke run: a real optimisation of the reference kart that finishes in
+# seconds (it runs in the test suite).  Minimise the corner time through the
+# 90 deg, 12 m corner by the wall thickness of the principal structure and
+# the rear axle's size, with a frame-mass cap; COBYLA, 24 evaluations, the
+# maneuver on a coarser 4 ms step and a 0.2 m/s corner-speed search.
+name: smoke
+frame: ../frames/paper-kart.yaml
+vehicle: reference-vehicle.yaml
+maneuver: maneuvers/corner.yaml
+maneuver_settings: {dt_ms: 4, speed_tol_m_per_s: 0.2}
+variables:
+  - group: main
+    t_mm: {lower: 1.5, upper: 2.5, start: 2}
+  - group: axle
+    od_mm: {lower: 40, upper: 50, start: 45}
+    t_mm: {lower: 3.0, upper: 4.0, start: 3.0}
+objective: corner_time
+constraints:
+  - {type: frame_mass, max_kg: 16}
+  - {type: no_rollover}
+algorithm: {name: LN_COBYLA, maxeval: 24, xtol_rel: 1.0e-3, seed: 1}
