@@ -140,3 +140,39 @@ cases:
       - {at: stub_r, force_N: [0, 0, -98.1]}
     measure: {sx: stub_l, dx: stub_r}
     torsion: {at: stub_r, lever_arm_mm: 314}
+
+# --- vehicle set-up data (read by ko_io_read_vehicle; keys in docs/vehicle.md).
+# Mass body from the paper's Table 1; tires, drive line and brake from Lot &
+# Dal Bianco 2016 (DESIGN.md 5).  Steering: the reference linkage
+# (docs/vehicle.md 2.3) on the hub centres.  The kinematic spindle (hub
+# centre to kingpin axis, 170 mm) is longer than the frame's kingpin_l/r
+# bracket points (80 mm inboard of the hubs): with 20 deg caster it gives Lot
+# 2016's 0.058 m/rad of front jacking, which the 80 mm bracket offset would
+# need ~47 deg of caster to reach.  The configurations inherit this block.
+vehicle:
+  mass_kg: 135
+  yaw_inertia_kg_m2: 11.0
+  cg: {behind_front_axle_mm: 625, y_mm: 0, height_mm: 246}
+  tires:
+    front:
+      model: magic
+      radius_mm: 139
+      pressure_bar: 0.8
+      stiffness_N_per_mm: 64.5
+    rear:
+      model: magic
+      radius_mm: 139
+      pressure_bar: 0.8
+      stiffness_N_per_mm: 61.3
+  steering:
+    caster_deg: 20
+    kingpin_inclination_deg: 12
+    spindle_mm: 170
+    max_steering_wheel_deg: 45
+  rear_axle_inertia_kg_m2: 0.2
+  drive_torque_max_N_m: 250
+  brake_torque_max_N_m: 200
+  engine_power_kW: 20.1
+  drag_area_m2: 0
+  rolling_resistance: 0
+  paper_mode: false
