@@ -41,8 +41,10 @@ static void add_steel(ko_frame *f, ko_ctx *ctx) {
 }
 
 /* A straight line of ne elements from a to b; returns the first node. */
-static int add_line(ko_frame *f, const double a[3], const double b[3], int ne, int n_start,
-                    int n_end, ko_ctx *ctx) {
+static int add_line(ko_frame *f, const double a_in[3], const double b_in[3], int ne,
+                    int n_start, int n_end, ko_ctx *ctx) {
+  /* copies: a_in, b_in may point into f->xyz, which adding nodes moves */
+  double a[3] = {a_in[0], a_in[1], a_in[2]}, b[3] = {b_in[0], b_in[1], b_in[2]};
   int first = -1, prev = n_start;
   for (int k = 0; k <= ne; k++) {
     int id;
