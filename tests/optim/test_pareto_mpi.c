@@ -5,7 +5,8 @@
  * rank sweeps its share into its own database, rank 0 merges them, and rank
  * 0 then checks the merged front against a single-process sweep written to
  * DB_SINGLE.  Without MPI (KO_HAVE_MPI unset) it checks that --mpi is a
- * clear error. */
+ * clear error (and, given the two paths, writes both databases without
+ * MPI: tests/cli/pareto_export.sh uses them). */
 #include <nlopt.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -111,6 +112,11 @@ int main(int argc, char **argv) {
     KO_CHECK(sweep(p, dbm, 1, &r, &ctx) == KO_ERR_USAGE);
     KO_CHECK(strstr(ctx.message, "without MPI") != NULL);
     fprintf(stderr, "built without MPI: --mpi is refused cleanly\n");
+    if (!own) { /* still write the two databases (tests/cli/pareto_export.sh) */
+      ko_ctx_init(&ctx);
+      KO_CHECK_OK(sweep(p, dbm, 0, &r, &ctx), &ctx);
+      KO_CHECK_OK(sweep(p, dbs, 0, &r, &ctx), &ctx);
+    }
   } else {
     KO_CHECK_OK(sweep(p, dbm, 1, &r, &ctx), &ctx);
     if (r.mpi_rank == 0) {
