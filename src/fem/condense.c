@@ -120,6 +120,14 @@ ko_status ko_condenser_run(ko_condenser *c, const ko_frame *f, ko_hub_compliance
                    "hubs are not independent with the body clamped",
                    (int)info, hub_name[info - 1]);
   if (info < 0) return ko_fail(ctx, KO_ERR_INTERNAL, "LAPACKE_dpotrf argument %d", (int)-info);
+  /* numerically singular: a Cholesky pivot r_ii^2 below 1e-12 of C_ii means
+   * hub i's displacement is (to round-off) a combination of the others' */
+  for (int i = 0; i < 4; i++)
+    if (!(A[4 * i + i] * A[4 * i + i] > 1e-12 * out->C_m_per_N[i][i]))
+      return ko_fail(ctx, KO_ERR_NOT_SPD,
+                     "hub compliance is not positive definite (numerically singular at hub "
+                     "%s): two hubs move as one with the body clamped",
+                     hub_name[i]);
   info = LAPACKE_dpotri(LAPACK_ROW_MAJOR, 'U', 4, A, 4);
   if (info != 0) return ko_fail(ctx, KO_ERR_NOT_SPD, "hub compliance could not be inverted");
   for (int i = 0; i < 4; i++)

@@ -161,6 +161,26 @@ static void test_outrigger_consistency(void) {
   KO_CHECK_OK(ko_fem_condense(f, &hc, &ctx), &ctx);
   check_full_model(f, &hc);
   check_refactor(f, 0);
+  /* two hubs on one node: C is singular, reported as not SPD naming the hub */
+  int fr = f->hub[KO_FR];
+  f->hub[KO_FR] = f->hub[KO_FL];
+  ko_ctx c0;
+  ko_ctx_init(&c0);
+  KO_CHECK(ko_fem_condense(f, &hc, &c0) == KO_ERR_NOT_SPD);
+  KO_CHECK(strstr(c0.message, "not positive definite") && strstr(c0.message, "hub FR"));
+  f->hub[KO_FR] = fr;
+  /* allocation failures anywhere in create/run: a clean KO_ERR_NOMEM, no leak */
+  int nomem = 0, ok = 0;
+  for (long k = 1; k < 300 && !ok; k++) {
+    ko_ctx ca;
+    ko_ctx_init(&ca);
+    ca.fail_alloc_after = k;
+    ko_status st = ko_fem_condense(f, &hc, &ca);
+    if (st == KO_OK) ok = 1;
+    else if (st == KO_ERR_NOMEM) nomem++;
+    else KO_CHECK(st == KO_ERR_NOMEM);
+  }
+  KO_CHECK(ok && nomem > 5);
   /* a hub tied to the clamped body cannot move: a clear input error */
   f->hub[KO_RR] = f->body_node;
   ko_ctx c2;
