@@ -13,7 +13,8 @@ int main(void) {
   ko_bicycle_matrices(&bm, A, B);
   double det = A[0][0] * A[1][1] - A[0][1] * A[1][0];
   double r_ss = -(-A[1][0] * B[0] + A[0][0] * B[1]) / det;
-  KO_CHECK_CLOSE(ko_bicycle_yaw_gain(&bm), r_ss, 1e-12, 0);
+  KO_VALIDATE("vehicle", "bicycle steady yaw-rate gain u/(L + K u^2) vs -A^-1 B (1/s)",
+              ko_bicycle_yaw_gain(&bm), r_ss, 1e-12, 0, "Genta 1997, ch. 5");
 
   const double amp = 0.5 * KO_DEG, period = 1.0, t0 = 0.2, dt = 1e-4;
   double x[2] = {0, 0}, t = 0, max_err_r = 0, max_err_ay = 0, max_r = 0;
