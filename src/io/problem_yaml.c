@@ -247,7 +247,7 @@ static ko_status read_constraint(ko_problem *p, const ko_ynode *it, ko_ctx *ctx)
   static const char *const k_mass[] = {"type", "max_kg", NULL};
   static const char *const k_stress[] = {"type", "load_case", "max_MPa", NULL};
   static const char *const k_tors[] = {"type", "min_Nmm_per_deg", "max_Nmm_per_deg", NULL};
-  static const char *const k_wheels[] = {"type", "phases", NULL};
+  static const char *const k_wheels[] = {"type", "phases", "allow_s", NULL};
   static const char *const k_roll[] = {"type", NULL};
   static const char *const *keys[] = {k_mass, k_stress, k_tors, k_wheels, k_roll};
   ko_status st;
@@ -291,7 +291,9 @@ static ko_status read_constraint(ko_problem *p, const ko_ynode *it, ko_ctx *ctx)
   case KO_CON_WHEELS_DOWN: {
     ko_ynode ph;
     if ((st = ko_yaml_require(it, "phases", &ph, ctx))) break;
-    st = read_phases(&ph, &c, ctx);
+    if ((st = read_phases(&ph, &c, ctx))) break;
+    c.limit = 0;
+    st = ko_yaml_opt_number(it, "allow_s", 1, KO_Y_NONNEG, &c.limit, ctx);
     break;
   }
   case KO_CON_NO_ROLLOVER:

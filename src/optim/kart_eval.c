@@ -85,11 +85,12 @@ static int phase_matches(const ko_phase_metrics *ph, const char *name) {
 }
 
 /* Constraint value of "all four wheels down during phase name" in one run
- * (docs/optimisation.md): lift time / phase duration when a wheel lifted
- * (> 0, violated), else -(smallest wheel load)/(m g / 4) (< 0, margin).
- * 1 when the phase is not in the run's metrics (not reached). */
+ * (docs/optimisation.md): (t_lift - t_allow)/T when a wheel lifted, else
+ * -t_allow/T - (smallest wheel load)/(m g / 4) (< 0, a margin), continuous
+ * where the smallest load reaches zero.  -1 when the phase is absent or
+ * never reached. */
 static double wheels_down_value(const kart *k, const ko_metrics *met, const char *name,
-                                int *found) {
+                                double allow_s, int *found) {
   double g = -HUGE_VAL;
   *found = 0;
   for (size_t ph = 0; ph < met->n_phases; ph++) {
@@ -100,11 +101,11 @@ static double wheels_down_value(const kart *k, const ko_metrics *met, const char
     double T = fmax(pm->t1_s - pm->t0_s, 1e-3);
     double gq;
     if (pm->lift_time_s > 0) {
-      gq = pm->lift_time_s / T;
+      gq = (pm->lift_time_s - allow_s) / T;
     } else {
       double minload = HUGE_VAL;
       for (int w = 0; w < KO_NWHEELS; w++) minload = fmin(minload, pm->min_load_N[w]);
-      gq = -minload / (k->veh.mass_kg * KO_G_M_PER_S2 / 4);
+      gq = -allow_s / T - minload / (k->veh.mass_kg * KO_G_M_PER_S2 / 4);
     }
     g = fmax(g, gq);
   }
@@ -220,7 +221,7 @@ static ko_status evaluate(void *self, size_t sub, const double *x, ko_eval_out *
       if (cs->kind != KO_CON_WHEELS_DOWN) continue;
       for (size_t q = 0; q < cs->n_phases; q++) {
         int found;
-        double g = wheels_down_value(k, &mm, cs->phases[q], &found);
+        double g = wheels_down_value(k, &mm, cs->phases[q], cs->limit, &found);
         double *slot = &out->constraints[k->con_first[c] + q];
         *slot = mi == 0 ? g : fmax(*slot, g);
       }

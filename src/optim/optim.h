@@ -107,7 +107,7 @@ enum { KO_CON_PHASES_MAX = 4 };
 
 typedef struct ko_constraint_spec {
   ko_constraint_kind kind;
-  double limit;          /* mass (kg), stress (Pa) */
+  double limit;          /* mass (kg), stress (Pa), wheels_down: lift time allowed (s) */
   double lower, upper;   /* torsion range (N m/rad); upper 0 = none */
   char load_case[KO_OPT_NAME_MAX];
   char phases[KO_CON_PHASES_MAX][KO_OPT_NAME_MAX];
@@ -262,8 +262,9 @@ ko_status ko_analytic_evaluator_create(const ko_problem *p, ko_evaluator **out,
  * outlive the evaluator.  Constraint values, all g <= 0 when met:
  * frame_mass (m - max)/max; stress:CASE (sigma_vM,max - max)/max;
  * torsional_stiffness_min/max (K_min - K)/K_min, (K - K_max)/K_max;
- * wheels_down:PHASE lift time / phase time when lifted, else -(min wheel
- * load)/(m g/4); no_rollover -1 (a rollover fails the candidate). */
+ * wheels_down:PHASE (t_lift - t_allow)/T_phase when a wheel lifted, else
+ * -t_allow/T_phase - (min wheel load)/(m g/4), continuous at lift-off;
+ * no_rollover -1 (a rollover fails the candidate). */
 struct ko_frame;
 struct ko_vehicle;
 struct ko_maneuver;
