@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "fem/fem.h"
+#include "io/io.h"
 #include "test_util.h"
 
 static const double E = 206e9, G = 206e9 / 2.6, RHO = 7850;
@@ -393,7 +394,50 @@ static void test_alloc_failure(void) {
   ko_frame_destroy(&f);
 }
 
+/* Assembled mass through the constraints: a rigid translation u (1 on every
+ * free tx DOF) gives u^T M u = tube mass + lumped masses, for consistent and
+ * lumped element mass, with and without the driver/engine body (bare). */
+static void test_mass_assembly(void) {
+  ko_ctx ctx;
+  ko_ctx_init(&ctx);
+  char path[1024];
+  ko_frame *f = NULL;
+  KO_CHECK_OK(ko_io_read_frame(ko_test_path("tests/data/frames/small.yaml", path, sizeof path),
+                               &f, &ctx),
+              &ctx);
+  if (!f) return;
+  double *gm = calloc(f->n_groups + 1, sizeof(double)), tubes = 0;
+  KO_CHECK_OK(ko_frame_group_masses(f, gm, &tubes, &ctx), &ctx);
+  for (int bare = 0; bare < 2; bare++)
+    for (int lumped = 0; lumped < 2; lumped++) {
+      ko_fem_options o = {.mass = 1, .lumped = lumped, .bare = bare};
+      ko_fem *fem = NULL;
+      KO_CHECK_OK(ko_fem_create(f, &o, &fem, &ctx), &ctx);
+      if (!fem) continue;
+      KO_CHECK_OK(ko_fem_assemble(fem, f, &ctx), &ctx);
+      double want = tubes;
+      for (size_t m = 0; m < f->n_masses; m++)
+        if (!bare || f->masses[m].bare) want += f->masses[m].m_kg;
+      const cholmod_sparse *M = ko_fem_mass(fem);
+      const int *Mp = M->p, *Mi = M->i;
+      const double *Mx = M->x;
+      size_t n = ko_fem_n_free(fem);
+      double q = 0;
+      for (size_t j = 0; j < n; j++)
+        for (int k = Mp[j]; k < Mp[j + 1]; k++) {
+          size_t i = (size_t)Mi[k];
+          int ui = ko_fem_free_dof(fem, i) % 6 == 0, uj = ko_fem_free_dof(fem, j) % 6 == 0;
+          if (ui && uj) q += (i == j ? 1.0 : 2.0) * Mx[k]; /* upper triangle stored */
+        }
+      KO_CHECK_CLOSE(q, want, 1e-11, 0);
+      ko_fem_destroy(&fem);
+    }
+  free(gm);
+  ko_frame_destroy(&f);
+}
+
 int main(void) {
+  test_mass_assembly();
   test_portal();
   test_arc();
   test_rigid_links();
