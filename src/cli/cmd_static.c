@@ -155,6 +155,29 @@ int ko_cmd_static(int argc, char **argv) {
     json_object_set_new(o, "max_von_mises_group", json_string(group));
     json_object_set_new(o, "max_von_mises_element", json_integer(r->max_von_mises_element));
     json_object_set_new(o, "reaction_sum_N", vec3_json(r->reaction_sum_N, 1.0));
+    /* per member: peak von Mises and the largest section forces over its elements */
+    json_t *jm = json_object();
+    for (size_t m = 0; m < f->n_members; m++) {
+      const ko_member *mb = &f->members[m];
+      double vm = 0, nmax = 0, tmax = 0, mmax = 0, vmax = 0;
+      for (size_t e = mb->first_element; e < mb->first_element + mb->n_elements && e < f->n_elements; e++)
+        for (int end = 0; end < 2; end++) {
+          const ko_element_forces *ef = &r->elements[e];
+          vm = fmax(vm, ef->von_mises_Pa[end]);
+          nmax = fmax(nmax, fabs(ef->N_N[end]));
+          tmax = fmax(tmax, fabs(ef->T_Nm[end]));
+          mmax = fmax(mmax, hypot(ef->My_Nm[end], ef->Mz_Nm[end]));
+          vmax = fmax(vmax, hypot(ef->Vy_N[end], ef->Vz_N[end]));
+        }
+      json_t *o2 = json_object();
+      json_object_set_new(o2, "max_von_mises_MPa", json_real(vm / KO_MPA));
+      json_object_set_new(o2, "max_axial_N", json_real(nmax));
+      json_object_set_new(o2, "max_shear_N", json_real(vmax));
+      json_object_set_new(o2, "max_torque_Nm", json_real(tmax));
+      json_object_set_new(o2, "max_bending_Nm", json_real(mmax));
+      json_object_set_new(jm, mb->name, o2);
+    }
+    json_object_set_new(o, "members", jm);
     json_t *jg = json_object();
     for (size_t g = 0; g < f->n_groups; g++)
       json_object_set_new(jg, f->groups[g].name, json_real(gm[g]));

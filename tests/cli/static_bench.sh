@@ -71,6 +71,13 @@ sig = F * L * ro / I; tau = F * b * ro / J + F / As
 close(d["max_von_mises_MPa"], math.sqrt(sig**2 + 3 * tau**2) / 1e6, 1e-6)
 assert d["max_von_mises_member"] == "front_half", d["max_von_mises_member"]
 close(d["frame_mass_kg"], 7850 * A * 1.05, 1e-9)
+m = d["members"]["front_half"]
+close(m["max_bending_Nm"], F * L, 1e-6)
+close(m["max_torque_Nm"], F * b, 1e-6)
+close(m["max_shear_N"], F, 1e-6)
+assert abs(m["max_axial_N"]) < 1e-6
+rh = d["members"]["rear_half"]
+assert rh["max_von_mises_MPa"] < 1e-6 and rh["max_bending_Nm"] < 1e-9, rh
 PY
 
 # a missing case is bad usage (exit 2) and names the cases there are
