@@ -270,6 +270,11 @@ static ko_status build_block(ko_fem *fem, blk *b, const int *dofs, int nd, ko_ct
     }
   }
   b->ent_ptr[nd] = ne;
+  if (b->r > 72)
+    return ko_fail(ctx, KO_ERR_INPUT,
+                   "rigid links chained so deeply that one element reaches %d independent "
+                   "DOFs (at most 72)",
+                   b->r);
   b->pos = ko_calloc(ctx, (size_t)b->r * (size_t)b->r + 1, sizeof(long));
   return b->pos ? KO_OK : KO_ERR_NOMEM;
 }
@@ -294,6 +299,10 @@ ko_status ko_fem_create(const ko_frame *f, const ko_fem_options *opt, ko_fem **o
   ko_fem *fem = ko_calloc(ctx, 1, sizeof *fem);
   if (!fem) return KO_ERR_NOMEM;
   ko_fem_options o = opt ? *opt : (ko_fem_options){0};
+  if (o.n_supports && !o.supports) {
+    ko_free(fem);
+    return ko_fail(ctx, KO_ERR_INTERNAL, "ko_fem_create: n_supports without supports");
+  }
   fem->mass = o.mass;
   fem->lumped = o.lumped;
   fem->bare = o.bare;
@@ -506,8 +515,7 @@ fail:
 /* Adds T_b^T A T_b of a block into the value array x. */
 static void scatter(const ko_fem *fem, const blk *b, const double *A, int ld, double *x) {
   double Kr[72 * 72];
-  int r = b->r;
-  if (r > 72) return; /* cannot happen: at most 6 masters per DOF, 12 DOFs */
+  int r = b->r; /* <= 72, checked in build_block */
   memset(Kr, 0, (size_t)r * (size_t)r * sizeof(double));
   for (int i = 0; i < b->nd; i++)
     for (int ki = b->ent_ptr[i]; ki < b->ent_ptr[i + 1]; ki++) {
