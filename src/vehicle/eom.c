@@ -12,7 +12,7 @@ void ko_sim_options_default(ko_sim_options *o) {
   o->dt_s = 1e-3;
   o->integrator = KO_INTEGRATOR_RK4;
   o->lag = 0;
-  o->loop_tol_m_per_s2 = 1e-6;
+  o->loop_tol_m_per_s2 = 1e-5;
   o->loop_max_iter = 50;
   o->paper_mode = -1;
   o->speed_gain_per_s = 4.0;

@@ -158,7 +158,11 @@ static ko_status run_once(ko_sim *s, const ko_maneuver *m, double vc, int stop_o
          k4[KO_NSTATE];
   x[KO_S_VX] = m->speed0_m_per_s;
   x[KO_S_OMEGA] = m->speed0_m_per_s / rw;
-  double a_guess[2] = {0, 0}, a_lag[2] = {0, 0};
+  /* a_guess starts each fixed-point loop; stages 2 and 4 start from the
+   * first stage's accelerations extrapolated with the last step's jerk */
+  double a_guess[2] = {0, 0}, a_lag[2] = {0, 0}, a1_prev[2] = {0, 0}, jerk[2] = {0, 0};
+  int have_prev = 0;
+  size_t n_iter = 0, n_eval = 0;
   const size_t N = (size_t)ceil(m->duration_s / dt - 1e-9);
   const int closed = m->kind == KO_MANEUVER_CORNER;
   double margin = m->edge_margin_m >= 0 ? m->edge_margin_m : 0.5 * s->max_track_m;
@@ -178,6 +182,8 @@ static ko_status run_once(ko_sim *s, const ko_maneuver *m, double vc, int stop_o
     ko_man_command(s, m, vc, t, x, &cmd, &tp);
     double lag_copy[2] = {a_lag[0], a_lag[1]};
     st = ko_dyn_eval(s, &opt, paper, x, &cmd, opt.lag ? lag_copy : a_guess, k1, &ev, ctx);
+    n_iter += (size_t)ev.iterations;
+    n_eval++;
     if (st && st != KO_ERR_ROLLOVER) break;
     int phase = ko_man_phase_of(m, t, &tp);
     ko_met_sample(met, &acc, m, phase, t, (st || n >= N) ? 0.0 : dt, x, &ev, &tp);
@@ -191,6 +197,13 @@ static ko_status run_once(ko_sim *s, const ko_maneuver *m, double vc, int stop_o
     if (st) break; /* rollover */
     a_lag[0] = ev.ax;
     a_lag[1] = ev.ay;
+    if (have_prev) {
+      jerk[0] = (ev.ax - a1_prev[0]) / dt;
+      jerk[1] = (ev.ay - a1_prev[1]) / dt;
+    }
+    a1_prev[0] = ev.ax;
+    a1_prev[1] = ev.ay;
+    have_prev = 1;
     if (closed) {
       if (fabs(tp.offset_m) > half || met->max_sideslip_rad > m->max_sideslip_rad) {
         met->inside_track = 0;
@@ -211,8 +224,12 @@ static ko_status run_once(ko_sim *s, const ko_maneuver *m, double vc, int stop_o
     } else {
       for (int i = 0; i < KO_NSTATE; i++) xs[i] = x[i] + 0.5 * dt * k1[i];
       ko_man_command(s, m, vc, t + 0.5 * dt, xs, &cmd, &tps);
+      a_guess[0] = a1_prev[0] + 0.5 * dt * jerk[0];
+      a_guess[1] = a1_prev[1] + 0.5 * dt * jerk[1];
       memcpy(lag_copy, a_lag, sizeof lag_copy);
       st = ko_dyn_eval(s, &opt, paper, xs, &cmd, opt.lag ? lag_copy : a_guess, k2, &evs, ctx);
+    n_iter += (size_t)evs.iterations;
+    n_eval++;
       if (st) {
         if (st == KO_ERR_ROLLOVER) stage_record(met, &acc, m, hist, t + 0.5 * dt, xs, &cmd, &evs, &tps);
         break;
@@ -221,14 +238,20 @@ static ko_status run_once(ko_sim *s, const ko_maneuver *m, double vc, int stop_o
       ko_man_command(s, m, vc, t + 0.5 * dt, xs, &cmd, &tps);
       memcpy(lag_copy, a_lag, sizeof lag_copy);
       st = ko_dyn_eval(s, &opt, paper, xs, &cmd, opt.lag ? lag_copy : a_guess, k3, &evs, ctx);
+    n_iter += (size_t)evs.iterations;
+    n_eval++;
       if (st) {
         if (st == KO_ERR_ROLLOVER) stage_record(met, &acc, m, hist, t + 0.5 * dt, xs, &cmd, &evs, &tps);
         break;
       }
       for (int i = 0; i < KO_NSTATE; i++) xs[i] = x[i] + dt * k3[i];
       ko_man_command(s, m, vc, t + dt, xs, &cmd, &tps);
+      a_guess[0] = a1_prev[0] + dt * jerk[0];
+      a_guess[1] = a1_prev[1] + dt * jerk[1];
       memcpy(lag_copy, a_lag, sizeof lag_copy);
       st = ko_dyn_eval(s, &opt, paper, xs, &cmd, opt.lag ? lag_copy : a_guess, k4, &evs, ctx);
+    n_iter += (size_t)evs.iterations;
+    n_eval++;
       if (st) {
         if (st == KO_ERR_ROLLOVER) stage_record(met, &acc, m, hist, t + dt, xs, &cmd, &evs, &tps);
         break;
@@ -252,6 +275,7 @@ static ko_status run_once(ko_sim *s, const ko_maneuver *m, double vc, int stop_o
     if (!isfinite(t_out)) met->inside_track = 0;
   }
   ko_met_end(met, &acc, m);
+  met->mean_loop_iterations = n_eval ? (double)n_iter / (double)n_eval : 0.0;
   return st;
 }
 

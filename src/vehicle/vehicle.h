@@ -179,7 +179,7 @@ typedef struct ko_sim_options {
   double dt_s;              /* fixed step (default 1e-3) */
   ko_integrator integrator; /* default RK4 */
   int lag;                  /* 1: loads from the previous step's accelerations */
-  double loop_tol_m_per_s2; /* fixed-point tolerance on a_x, a_y (default 1e-6) */
+  double loop_tol_m_per_s2; /* fixed-point tolerance on a_x, a_y (default 1e-5) */
   int loop_max_iter;        /* default 50 */
   int paper_mode;           /* -1: as the vehicle says; 0 or 1: override */
   double speed_gain_per_s;  /* speed control F = m k (v_ref - v_x) (default 4) */
@@ -290,7 +290,7 @@ typedef struct ko_metrics {
   /* circle */
   double understeer_gradient_rad_per_m_s2; /* d(delta - L/rho)/d a_y (fit) */
   double max_lateral_accel_g;              /* circle: held on the circle */
-  /* algebraic loop */
+  /* algebraic loop: load-transfer solves per evaluation of the equations */
   double mean_loop_iterations;
   size_t n_phases;
   ko_phase_metrics phases[KO_MANEUVER_PHASES_MAX];
