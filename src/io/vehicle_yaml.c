@@ -311,14 +311,24 @@ ko_status ko_io_read_vehicle(const char *path, const ko_frame *frame, ko_vehicle
                       "%.1f mm)", veh.cg_xy_m[0] / KO_MM, xr / KO_MM, xf / KO_MM);
     goto done;
   }
-  /* steering: the reference linkage on these hubs, then what the file set */
+  /* steering: the reference linkage on the kingpins (given, or the hubs
+   * moved inboard by the spindle), so that its arms and column follow them;
+   * then every point the file set */
   ko_steering *s = &veh.steering;
   ko_steering_reference(s, veh.hub_xy_m[KO_FL], veh.hub_xy_m[KO_FR], xr);
-  if (isfinite(pd.spindle_m)) {
-    s->spindle_m = pd.spindle_m;
-    s->kingpin_xy_m[0][1] = veh.hub_xy_m[KO_FL][1] - pd.spindle_m;
-    s->kingpin_xy_m[1][1] = veh.hub_xy_m[KO_FR][1] + pd.spindle_m;
+  double ref_spindle = s->spindle_m;
+  double spindle = isfinite(pd.spindle_m) ? pd.spindle_m : ref_spindle;
+  double pseudo[2][2];
+  for (int side = 0; side < 2; side++) {
+    double sy = side == 0 ? 1.0 : -1.0;
+    const double *hub = veh.hub_xy_m[side];
+    double kp[2] = {hub[0], hub[1] - sy * spindle};
+    if (pd.kingpin[side].set) memcpy(kp, pd.kingpin[side].xy, sizeof kp);
+    pseudo[side][0] = kp[0];
+    pseudo[side][1] = kp[1] + sy * ref_spindle;
   }
+  ko_steering_reference(s, pseudo[0], pseudo[1], xr);
+  s->spindle_m = spindle;
   if (isfinite(pd.caster_rad)) s->caster_rad = pd.caster_rad;
   if (isfinite(pd.kpi_rad)) s->kpi_rad = pd.kpi_rad;
   if (isfinite(pd.max_sw_rad)) s->max_wheel_rad = pd.max_sw_rad;
@@ -326,8 +336,6 @@ ko_status ko_io_read_vehicle(const char *path, const ko_frame *frame, ko_vehicle
   for (int side = 0; side < 2; side++) {
     if (pd.inner[side].set) memcpy(s->inner_xy_m[side], pd.inner[side].xy, 2 * sizeof(double));
     if (pd.outer[side].set) memcpy(s->outer_xy_m[side], pd.outer[side].xy, 2 * sizeof(double));
-    if (pd.kingpin[side].set)
-      memcpy(s->kingpin_xy_m[side], pd.kingpin[side].xy, 2 * sizeof(double));
   }
   /* the linkage must close over its range */
   for (int k = -8; k <= 8; k++) {

@@ -85,6 +85,29 @@ static void test_merge(void) {
   KO_CHECK_CLOSE(v.steering.max_wheel_rad, 40 * KO_DEG, 1e-15, 0);
 }
 
+static void test_kingpins(void) {
+  ko_ctx ctx;
+  ko_ctx_init(&ctx);
+  ko_frame *f = NULL;
+  ko_vehicle v;
+  KO_CHECK_OK(read_kart("kart-kingpins.yaml", &f, &v, &ctx), &ctx);
+  ko_frame_destroy(&f);
+  if (ctx.status) return;
+  const ko_steering *s = &v.steering;
+  KO_CHECK_CLOSE(s->spindle_m, 0.08, 1e-15, 0);
+  for (int side = 0; side < 2; side++) {
+    double sy = side ? -1 : 1;
+    KO_CHECK_CLOSE(s->kingpin_xy_m[side][1], sy * 0.40, 1e-15, 0);
+    /* the reference arm (90 mm) hangs on the given kingpin */
+    KO_CHECK_CLOSE(hypot(s->outer_xy_m[side][0] - s->kingpin_xy_m[side][0],
+                         s->outer_xy_m[side][1] - s->kingpin_xy_m[side][1]), 0.09, 1e-12, 0);
+  }
+  double w[2];
+  KO_CHECK_OK(ko_steering_wheel_angles(s, 20 * KO_DEG, w, &ctx), &ctx);
+  KO_CHECK(w[0] > w[1] && w[1] > 0);
+  KO_CHECK(20 * KO_DEG / (0.5 * (w[0] + w[1])) > 1.0);
+}
+
 static void test_errors(void) {
   const struct { const char *file, *key; int line; } bad[] = {
       {"bad-cg.yaml", "vehicle.cg.behind_front_axle_mm", 3},
@@ -129,6 +152,7 @@ static void test_errors(void) {
 int main(void) {
   test_kart();
   test_merge();
+  test_kingpins();
   test_errors();
   return ko_test_result();
 }
