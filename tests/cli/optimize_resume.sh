@@ -63,6 +63,16 @@ elif mode == "newrun":
     assert n == 2, n
 PY
 check() { python3 "$tmp/check.py" "$@"; }
+# waits until the run's write-ahead log holds at least $2 bytes (each
+# evaluation appends a page or two), so the kill lands mid-run however slow
+# the build (sanitizers) or the machine is
+wait_wal() {
+  local f=$1/run.sqlite-wal i=0
+  while [ "$(stat -c %s "$f" 2>/dev/null || echo 0)" -lt "$2" ]; do
+    sleep 0.05; i=$((i + 1))
+    if [ $i -gt 1200 ]; then echo "the run did not write $2 bytes of log"; exit 1; fi
+  done
+}
 
 # 1. two uninterrupted runs with the same seed: identical rows
 "$exe" optimize "$tmp/p.yaml" --out "$tmp/a" --quiet > /dev/null
@@ -71,11 +81,11 @@ check first "$tmp/a"
 check same "$tmp/a" "$tmp/b"
 
 # 2. SIGKILL at an arbitrary moment, then resume (twice, at different moments)
-for delay in 0.35 0.8; do
+for bytes in 120000 400000; do
   rm -rf "$tmp/k"
   "$exe" optimize "$tmp/p.yaml" --out "$tmp/k" --quiet > /dev/null 2>&1 &
   pid=$!
-  sleep "$delay"
+  wait_wal "$tmp/k" "$bytes"
   kill -9 "$pid" 2>/dev/null || true
   wait "$pid" 2>/dev/null || true
   n=$(check count "$tmp/k/run.sqlite")
@@ -90,7 +100,7 @@ rm -rf "$tmp/i"
 set +e
 "$exe" optimize "$tmp/p.yaml" --out "$tmp/i" > "$tmp/i.out" 2> "$tmp/i.err" &
 pid=$!
-sleep 0.5
+wait_wal "$tmp/i" 200000
 kill -INT "$pid"
 wait "$pid"
 rc=$?
