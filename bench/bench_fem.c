@@ -141,13 +141,15 @@ int main(int argc, char **argv) {
     scratch[r] = t2 - t1;
   }
   double mr = median(reuse, NR), ms = median(scratch, NR);
+  double minr = reuse[0], mins = scratch[0]; /* sorted by median() */
   printf("condensation per call on the reference mesh (%zu DOFs, median of %d):\n",
          ko_condenser_n_free(cd), NR);
   printf("  reused symbolic analysis (ko_condenser_run) %.3f ms = %.0f calls/s\n", 1e3 * mr,
          1.0 / mr);
   printf("  from scratch (ko_fem_condense)             %.3f ms = %.0f calls/s\n", 1e3 * ms,
          1.0 / ms);
-  printf("  ratio scratch / reuse %.2f\n", ms / mr);
+  printf("  ratio scratch / reuse %.2f (of the fastest runs: %.3f / %.3f ms = %.2f)\n", ms / mr,
+         1e3 * mins, 1e3 * minr, mins / minr);
   ko_condenser_destroy(&cd);
   ko_frame_destroy(&f);
   return 0;
