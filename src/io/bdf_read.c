@@ -613,7 +613,7 @@ static int idmap_find(const idmap *map, size_t n, long id) {
 
 /* Node index of the grid id in field i, or an error naming the field. */
 static ko_status get_grid(breader *r, const bcard *c, size_t i, const char *what, int *node) {
-  long id;
+  long id = 0;
   ko_status st = get_int(r, c, i, what, 1, 0, &id);
   if (st) return st;
   *node = idmap_find(r->grids, r->n_grids, id);
@@ -659,9 +659,9 @@ static const dspec dspecs[] = {
     {"group", 2, 4, "group PID NAME [optional] [absent]"},
     {"material", 2, 2, "material MID NAME"},
     {"mass", 2, 3, "mass EID NAME [bare]"},
-    {"link", 2, 2, "link EID NAME"},
+    {"link", 2, 3, "link EID NAME [body]"},
     {"member", 3, 3, "member NAME FIRST_EID COUNT"},
-    {"case", 2, 2, "case SID NAME"},
+    {"case", 2, 3, "case SID NAME [bare]"},
     {"torsion", 3, 3, "torsion CASE GRID LEVER_ARM"},
     {"measure", 3, 3, "measure CASE NAME GRID"},
 };
@@ -689,7 +689,7 @@ static ko_status check_directives(breader *r) {
 static const bdirective *find_dir(const breader *r, const char *word, long id, dtoks *tk) {
   for (size_t i = 0; i < r->n_dirs; i++) {
     tokenize(r->dirs[i].text, tk);
-    long v;
+    long v = 0;
     if (tk->n >= 2 && !strcmp(tk->t[0], word) && !parse_int_text(tk->t[1], &v) && v == id)
       return &r->dirs[i];
   }
@@ -703,7 +703,7 @@ static ko_status dir_int(breader *r, const bdirective *d, const char *text, long
 }
 
 static ko_status dir_grid(breader *r, const bdirective *d, const char *text, int *node) {
-  long id;
+  long id = 0;
   ko_status st = dir_int(r, d, text, &id);
   if (st) return st;
   *node = idmap_find(r->grids, r->n_grids, id);
@@ -777,7 +777,7 @@ static ko_status resolve_coord(breader *r, ccoord *cs) {
   if (cs->busy)
     return fail_line(r, c->file, c->line, c->col, "CORD2R", "CORD2R %ld refers to itself", cs->id);
   cs->busy = 1;
-  long rid;
+  long rid = 0;
   double p[9];
   ko_status st = get_int(r, c, 2, "RID", 0, 0, &rid);
   for (int k = 0; !st && k < 9; k++) st = get_real(r, c, 3 + k, NULL, 0, 0.0, &p[k]);
@@ -812,7 +812,7 @@ static ko_status resolve_coord(breader *r, ccoord *cs) {
 
 static ko_status get_coord(breader *r, const bcard *c, size_t i, const char *what,
                            const ccoord **out) {
-  long cid;
+  long cid = 0;
   ko_status st = get_int(r, c, i, what, 0, 0, &cid);
   if (st) return st;
   *out = NULL;
@@ -856,7 +856,7 @@ static ko_status build_grids(breader *r, size_t *card_of_node) {
   for (size_t i = 0; i < r->n_cards; i++) {
     const bcard *c = &r->cards[i];
     if (strcmp(c->name, "GRID")) continue;
-    long id, cd, ps;
+    long id = 0, cd = 0, ps = 0;
     double x[3], xb[3];
     const ccoord *cp;
     if ((st = get_int(r, c, 1, "ID", 1, 0, &id))) return st;
@@ -896,7 +896,7 @@ static ko_status build_materials(breader *r, size_t *card_of) {
   for (size_t i = 0; i < r->n_cards; i++) {
     const bcard *c = &r->cards[i];
     if (strcmp(c->name, "MAT1")) continue;
-    long mid;
+    long mid = 0;
     double E, G, nu, rho, st_lim;
     if ((st = get_int(r, c, 1, "MID", 1, 0, &mid)) || (st = get_real(r, c, 2, "E", 0, NAN, &E)) ||
         (st = get_real(r, c, 3, "G", 0, NAN, &G)) || (st = get_real(r, c, 4, "NU", 0, NAN, &nu)) ||
@@ -982,7 +982,7 @@ static ko_status build_properties(breader *r, size_t *card_of, int *kind_of) {
     int pbeaml = !strcmp(c->name, "PBEAML"), pbeam = !strcmp(c->name, "PBEAM"),
         pbar = !strcmp(c->name, "PBAR"), prod = !strcmp(c->name, "PROD");
     if (!pbeaml && !pbeam && !pbar && !prod) continue;
-    long pid, mid;
+    long pid = 0, mid = 0;
     if ((st = get_int(r, c, 1, "PID", 1, 0, &pid)) || (st = get_int(r, c, 2, "MID", 1, 0, &mid)))
       return st;
     ko_group g;
@@ -1122,7 +1122,7 @@ static ko_status build_elements(breader *r, size_t *card_of, const int *kind_of)
     int cbeam = !strcmp(c->name, "CBEAM"), cbar = !strcmp(c->name, "CBAR"),
         crod = !strcmp(c->name, "CROD");
     if (!cbeam && !cbar && !crod) continue;
-    long eid, pid;
+    long eid = 0, pid = 0;
     ko_element e;
     memset(&e, 0, sizeof e);
     if ((st = get_int(r, c, 1, "EID", 1, 0, &eid))) return st;
@@ -1143,7 +1143,7 @@ static ko_status build_elements(breader *r, size_t *card_of, const int *kind_of)
       any_ref(d, e.ref);
     } else {
       const bfield *f5 = fld(r, c, 5);
-      long g0;
+      long g0 = 0;
       if (!f5->s[0] && is_blank(r, c, 6) && is_blank(r, c, 7))
         return field_fail(r, c, 5, "X1",
                           "no orientation vector (BAROR/BEAMOR defaults are not read)");
@@ -1199,7 +1199,7 @@ static ko_status grid_list(breader *r, const bcard *c, size_t from, int **out, s
     const char *s = fld(r, c, i)->s;
     if (!s[0]) continue;
     if (strchr(s, '.')) break;
-    long lo, hi;
+    long lo = 0, hi = 0;
     if (!strcmp(s, "THRU")) {
       if (!n || i + 1 > c->n)
         return (ko_free(list), field_fail(r, c, i, "THRU", "THRU needs grids on both sides"));
@@ -1245,7 +1245,7 @@ static ko_status build_links(breader *r) {
   for (size_t i = 0; i < r->n_cards; i++) {
     const bcard *c = &r->cards[i];
     if (strcmp(c->name, "RBE2")) continue;
-    long eid;
+    long eid = 0;
     ko_rigid_link l;
     memset(&l, 0, sizeof l);
     if ((st = get_int(r, c, 1, "EID", 1, 0, &eid)) || (st = get_grid(r, c, 2, "GN", &l.independent)) ||
@@ -1262,9 +1262,17 @@ static ko_status build_links(breader *r) {
         return field_fail(r, c, 4, "GM", "the independent grid is also dependent");
       }
     dtoks tk;
-    if (find_dir(r, "link", eid, &tk))
+    const bdirective *d = find_dir(r, "link", eid, &tk);
+    if (d) {
       snprintf(l.name, sizeof l.name, "%s", tk.t[2]);
-    else
+      if (tk.n == 4) {
+        if (strcmp(tk.t[3], "body")) {
+          ko_free(l.dependent);
+          return fail_line(r, d->file, d->line, 1, "link", "'%s': expected 'body'", tk.t[3]);
+        }
+        l.body = 1;
+      }
+    } else
       snprintf(l.name, sizeof l.name, "RBE2_%ld", eid);
     st = ko_frame_add_link(r->f, &l, NULL, r->ctx);
     ko_free(l.dependent);
@@ -1278,7 +1286,7 @@ static ko_status build_masses(breader *r) {
   for (size_t i = 0; i < r->n_cards; i++) {
     const bcard *c = &r->cards[i];
     if (strcmp(c->name, "CONM2")) continue;
-    long eid, cid;
+    long eid = 0, cid = 0;
     double x[3], I[6];
     ko_lumped_mass m;
     memset(&m, 0, sizeof m);
@@ -1353,7 +1361,7 @@ static ko_status fill_case(breader *r, ko_load_case *lc, long spc, long load, ch
     int is_spc = !strcmp(c->name, "SPC"), is_spc1 = !strcmp(c->name, "SPC1"),
         is_force = !strcmp(c->name, "FORCE"), is_moment = !strcmp(c->name, "MOMENT");
     if (!is_spc && !is_spc1 && !is_force && !is_moment) continue;
-    long sid;
+    long sid = 0;
     if ((st = get_int(r, c, 1, "SID", 1, 0, &sid))) return st;
     if ((is_spc || is_spc1) ? sid != spc : sid != load) continue;
     used[i] = 1;
@@ -1424,7 +1432,7 @@ static ko_status build_cases(breader *r) {
     dtoks tk;
     tokenize(r->dirs[i].text, &tk);
     if (strcmp(tk.t[0], "case")) continue;
-    long sid;
+    long sid = 0;
     ko_load_case *lc;
     if ((st = dir_int(r, &r->dirs[i], tk.t[1], &sid))) break;
     if (ko_frame_find_case(r->f, tk.t[2])) {
@@ -1432,7 +1440,13 @@ static ko_status build_cases(breader *r) {
                      "case '%s' is named twice", tk.t[2]);
       break;
     }
+    if (tk.n == 4 && strcmp(tk.t[3], "bare")) {
+      st = fail_line(r, r->dirs[i].file, r->dirs[i].line, 1, "case", "'%s': expected 'bare'",
+                     tk.t[3]);
+      break;
+    }
     if ((st = ko_frame_add_case(r->f, tk.t[2], &lc, r->ctx))) break;
+    lc->bare = tk.n == 4;
     st = fill_case(r, lc, sid, sid, used);
     n_dir_cases++;
   }
@@ -1454,7 +1468,7 @@ static ko_status build_cases(breader *r) {
   } else if (!st && !n_dir_cases) {
     for (size_t i = 0; !st && i < r->n_cards; i++) {
       const bcard *c = &r->cards[i];
-      long sid;
+      long sid = 0;
       if (strcmp(c->name, "SPC") && strcmp(c->name, "SPC1") && strcmp(c->name, "FORCE") &&
           strcmp(c->name, "MOMENT"))
         continue;
@@ -1519,7 +1533,7 @@ static ko_status build_members(breader *r) {
     const bdirective *d = &r->dirs[i];
     tokenize(d->text, &tk);
     if (strcmp(tk.t[0], "member")) continue;
-    long eid, count;
+    long eid = 0, count = 0;
     if ((st = dir_int(r, d, tk.t[2], &eid)) || (st = dir_int(r, d, tk.t[3], &count))) return st;
     int first = idmap_find(r->elems, r->n_elems, eid);
     if (first < 0)
@@ -1676,7 +1690,7 @@ ko_status ko_io_read_bdf_ex(const char *path, ko_frame **out, ko_bdf_report *rep
     }
     report->n_cards++;
     if (!strcmp(c->name, "CORD2R")) {
-      long cid;
+      long cid = 0;
       if ((st = get_int(r, c, 1, "CID", 1, 0, &cid))) break;
       if (cid <= 0) {
         st = field_fail(r, c, 1, "CID", "coordinate system id must be positive");
