@@ -6,6 +6,7 @@
 #include "fem/fem.h"
 
 #include <math.h>
+#include <pthread.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
@@ -193,9 +194,15 @@ static const char *arpack_saupd_text(int info) {
   }
 }
 
+/* ARPACK keeps its iteration state in Fortran SAVE variables between
+ * reverse-communication calls, so it is not re-entrant: one Lanczos run at a
+ * time per process (the optimiser runs sub-problems in threads).  The only
+ * static state of this module, and it guards a library, not our data. */
+static pthread_mutex_t arpack_lock = PTHREAD_MUTEX_INITIALIZER;
+
 /* One ARPACK run for nev eigenpairs with operator s; writes nconv pairs
  * (unsorted) into lambda[nev], z[n*nev]. */
-static ko_status lanczos_run(shift_invert *s, size_t nev, size_t ncv, double tol,
+static ko_status lanczos_run_locked(shift_invert *s, size_t nev, size_t ncv, double tol,
                              int maxiter, double sigma, double *lambda, double *z,
                              size_t *nconv, int *restarts, ko_ctx *ctx) {
   size_t n = s->n;
@@ -267,6 +274,16 @@ done:
   ko_free(workd);
   ko_free(workl);
   ko_free(select);
+  return st;
+}
+
+static ko_status lanczos_run(shift_invert *s, size_t nev, size_t ncv, double tol,
+                             int maxiter, double sigma, double *lambda, double *z,
+                             size_t *nconv, int *restarts, ko_ctx *ctx) {
+  pthread_mutex_lock(&arpack_lock);
+  ko_status st = lanczos_run_locked(s, nev, ncv, tol, maxiter, sigma, lambda, z, nconv,
+                                    restarts, ctx);
+  pthread_mutex_unlock(&arpack_lock);
   return st;
 }
 

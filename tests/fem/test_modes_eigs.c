@@ -4,9 +4,11 @@
  * omega_n = (beta_n L)^2 sqrt(EI / (rho A L^4)) (Blevins, Formulas for
  * Natural Frequency and Mode Shape, table 8-1), with convergence under mesh
  * refinement; mass orthonormality; ARPACK against LAPACKE_dsygvd; a positive
- * shift inside the spectrum; a shift on an eigenvalue; bad options. */
+ * shift inside the spectrum; a shift on an eigenvalue; bad options; solves
+ * from several threads at once (ARPACK is not re-entrant: serialised). */
 #include <lapacke.h>
 #include <math.h>
+#include <pthread.h>
 #include <string.h>
 
 #include "fem/fem.h"
@@ -236,7 +238,53 @@ static void test_dense(cholmod_common *cm) {
   cholmod_free_sparse(&M, cm);
 }
 
+typedef struct {
+  int ne;
+  double f[4];
+  ko_status st;
+} thread_job;
+
+static void *thread_solve(void *arg) {
+  thread_job *job = arg;
+  cholmod_common cm;
+  cholmod_start(&cm);
+  double EI, rhoA;
+  section(&EI, &rhoA);
+  cholmod_sparse *K, *M;
+  beam(&cm, job->ne, L, EI, rhoA, 0, &K, &M);
+  ko_ctx ctx;
+  ko_ctx_init(&ctx);
+  ko_eigs_options o = {0};
+  o.count = 4;
+  ko_eigs *e = NULL;
+  job->st = ko_eigs_solve(K, M, &o, &e, &cm, &ctx);
+  for (int k = 0; k < 4 && e && e->n == 4; k++) job->f[k] = ko_eigs_hz(e->lambda[k]);
+  ko_eigs_destroy(&e);
+  cholmod_free_sparse(&K, &cm);
+  cholmod_free_sparse(&M, &cm);
+  cholmod_finish(&cm);
+  return NULL;
+}
+
+static void test_threads(void) {
+  enum { NT = 4 };
+  thread_job serial = {40, {0}, KO_OK}, jobs[NT];
+  pthread_t th[NT];
+  thread_solve(&serial);
+  KO_CHECK(serial.st == KO_OK);
+  for (int i = 0; i < NT; i++) {
+    jobs[i] = (thread_job){40, {0}, KO_OK};
+    KO_CHECK(pthread_create(&th[i], NULL, thread_solve, &jobs[i]) == 0);
+  }
+  for (int i = 0; i < NT; i++) {
+    pthread_join(th[i], NULL);
+    KO_CHECK(jobs[i].st == KO_OK);
+    for (int k = 2; k < 4; k++) KO_CHECK_CLOSE(jobs[i].f[k], serial.f[k], 1e-12, 0);
+  }
+}
+
 int main(void) {
+  test_threads();
   cholmod_common cm;
   cholmod_start(&cm);
   test_beam(&cm, 0);
