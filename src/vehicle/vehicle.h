@@ -128,12 +128,20 @@ double ko_vehicle_wheelbase(const ko_vehicle *v);
 typedef struct ko_wheel_loads {
   double Fz_N[KO_NWHEELS];
   double gap_m[KO_NWHEELS]; /* lift height of a wheel off the ground, 0 in contact */
+  /* rigid motion of the mass body from the unloaded state (DESIGN.md 3.7):
+   * heave up, pitch about +y (nose down > 0), roll about +x (left up > 0) */
   double heave_m, pitch_rad, roll_rad;
   unsigned contact;         /* bit i set: wheel i on the ground */
 } ko_wheel_loads;
 
 /* Workspace with the per-contact-set matrices of one candidate (chassis
- * compliance C_ch, tire stiffnesses, geometry). */
+ * compliance C_ch, tire stiffnesses, geometry).  C_ch: symmetric hub z
+ * compliance with the body clamped (ko_hub_compliance.C_m_per_N; zeros for a
+ * rigid chassis; a double[4][4] needs a (const double(*)[4]) cast in C11);
+ * k_tire: radial stiffness per wheel, > 0.  Copies what it needs.  Errors:
+ * KO_ERR_INPUT (non-positive mass or stiffness, C_ch not symmetric, hubs
+ * that cannot carry the body), KO_ERR_NOT_SPD (C_ch + C_t not positive
+ * definite), KO_ERR_NOMEM.  Equations and cost in docs/vehicle.md 3. */
 typedef struct ko_load_transfer ko_load_transfer;
 ko_status ko_load_transfer_create(const ko_vehicle *v, const double C_ch_m_per_N[4][4],
                                   const double k_tire_N_per_m[4], ko_load_transfer **out,
@@ -143,8 +151,10 @@ void ko_load_transfer_destroy(ko_load_transfer **lt);
 ko_status ko_load_transfer_set_tires(ko_load_transfer *lt, const double k_tire_N_per_m[4],
                                      ko_ctx *ctx);
 /* Loads for body-frame CG accelerations ax, ay (m/s^2) and hub height changes
- * s_m (steering jacking, [4], rear zero).  Two or fewer wheels on the ground
- * is KO_ERR_ROLLOVER (out still filled with the last contact set's solution). */
+ * s_m (steering jacking, [4], rear zero; NULL: none).  Two or fewer wheels on
+ * the ground is KO_ERR_ROLLOVER (out still filled with the last contact set's
+ * solution); non-finite input is KO_ERR_NUMERIC.  A few dozen flops (about
+ * 0.2 us) when all four wheels or the first set of three carry the kart. */
 ko_status ko_load_transfer_solve(ko_load_transfer *lt, double ax, double ay,
                                  const double s_m[4], ko_wheel_loads *out, ko_ctx *ctx);
 
