@@ -140,7 +140,10 @@ static ko_status write_plot(const char *path, ko_rundb *db, long long run_id, co
   char title[256], ylabel[128];
   snprintf(title, sizeof title, "%s: %s, %s", p->name, ko_objective_name(p->objectives[0].kind),
            ko_opt_algorithm_name(p->alg.algorithm));
-  snprintf(ylabel, sizeof ylabel, "%s", ko_objective_name(p->objectives[0].kind));
+  static const char *const units[] = {"s", "s", "m/s^2", "kg", "-"};
+  unsigned ok = (unsigned)p->objectives[0].kind;
+  snprintf(ylabel, sizeof ylabel, "%s (%s)", ko_objective_name(p->objectives[0].kind),
+           ok < 5 ? units[ok] : "-");
   ko_plot plot = {0};
   plot.title = title;
   plot.xlabel = "evaluation";
