@@ -16,6 +16,7 @@
 #include "io/io.h"
 #include "optim/optim.h"
 #include "optim/pareto.h"
+#include "vehicle/vehicle.h"
 
 const char ko_cmd_pareto_summary[] =
     "Pareto front of a run database (CSV, JSON, frames, plot); --run sweeps, --merge";
@@ -60,6 +61,11 @@ static const char *metric_unit(const char *name) {
   if (!strcmp(name, "inner_rear_lift")) return "s";
   if (!strcmp(name, "peak_lateral_accel")) return "m/s^2";
   if (!strcmp(name, "frame_mass")) return "kg";
+  if (ends_with(name, "_m_per_s2")) return "m/s^2";
+  if (ends_with(name, "_m_per_s")) return "m/s";
+  if (ends_with(name, "_N_per_m")) return "N/m";
+  if (ends_with(name, "_m_per_N")) return "m/N";
+  if (ends_with(name, "_Nmm_per_deg")) return "N mm/deg";
   if (ends_with(name, "_s")) return "s";
   if (ends_with(name, "_kg")) return "kg";
   if (ends_with(name, "_m")) return "m";
@@ -388,7 +394,12 @@ static void print_front(const json_t *res) {
          json_real_value(json_object_get(res, "hypervolume_normalised")));
   size_t i;
   json_t *d;
+  size_t nd = json_array_size(ds), shown = 0;
   json_array_foreach(ds, i, d) {
+    /* the ends, the knee and a few between: about 15 lines */
+    int knee = json_is_true(json_object_get(d, "knee"));
+    if (nd > 15 && i != 0 && i + 1 != nd && !knee && i % ((nd + 11) / 12) != 0) continue;
+    shown++;
     printf("  %3zu", i);
     size_t j;
     json_t *o;
@@ -396,8 +407,9 @@ static void print_front(const json_t *res) {
       const char *n = json_string_value(json_object_get(o, "name"));
       printf("  %s %.6g", n, json_real_value(json_object_get(json_object_get(d, "objectives"), n)));
     }
-    printf("%s\n", json_is_true(json_object_get(d, "knee")) ? "  <- knee" : "");
+    printf("%s\n", knee ? "  <- knee" : "");
   }
+  if (shown < nd) printf("  (%zu of %zu shown; all in pareto.csv)\n", shown, nd);
   printf("written to %s\n", json_string_value(json_object_get(res, "out_dir")));
 }
 
@@ -409,9 +421,18 @@ static ko_status make_evaluator(const ko_problem *p, ko_evaluator **ev, ko_ctx *
       return ko_pareto_analytic_evaluator_create(p, ev, ctx);
     return ko_analytic_evaluator_create(p, ev, ctx);
   }
+  /* the kart model, as kartopt optimize builds it (one per worker thread:
+   * every call reads its own inputs) */
   *ev = NULL;
-  return ko_fail_at(ctx, KO_ERR_INPUT, p->path, 0, 0, "model",
-                    "the kart model evaluator is not available in this build yet");
+  ko_frame *frame = NULL;
+  ko_vehicle veh;
+  ko_maneuver man[4];
+  ko_status s = ko_io_read_kart_inputs(p, &frame, &veh, man, ctx);
+  if (s) return s;
+  ko_kart_inputs in = {frame, &veh, man, p->n_maneuvers};
+  s = ko_kart_evaluator_create(p, &in, ev, ctx);
+  ko_frame_destroy(&frame);
+  return s;
 }
 
 typedef struct run_progress {
@@ -430,7 +451,7 @@ static void on_progress(void *user, const ko_pareto_progress *pr) {
 
 static int cmd_run(const char *problem_path, const char *db_path, const char *out_dir,
                    long points, long threads, int mpi, long subproblem, long maxeval, int json,
-                   int quiet) {
+                   int quiet, const char *const *objs, int m_objs) {
   ko_ctx ctx;
   ko_ctx_init(&ctx);
   ko_problem *p = NULL;
@@ -442,6 +463,12 @@ static int cmd_run(const char *problem_path, const char *db_path, const char *ou
   if (p->n_objectives < 2 || p->n_objectives > 3) {
     ko_fail_at(&ctx, KO_ERR_INPUT, p->path, 0, 0, "objective",
                "a Pareto sweep needs a list of 2 or 3 objectives, this problem has %zu",
+               p->n_objectives);
+    goto fail;
+  }
+  if (objs && (size_t)m_objs != p->n_objectives) {
+    ko_fail_at(&ctx, KO_ERR_USAGE, p->path, 0, 0, "objective",
+               "--objectives names %d metrics for a problem with %zu objectives", m_objs,
                p->n_objectives);
     goto fail;
   }
@@ -472,6 +499,7 @@ static int cmd_run(const char *problem_path, const char *db_path, const char *ou
   o.subproblem = subproblem;
   o.mpi = mpi;
   o.make_evaluator = make_evaluator;
+  o.objective_metrics = objs;
   o.stop = &stop_flag;
   o.progress = on_progress;
   o.progress_user = &rp;
@@ -542,7 +570,8 @@ int ko_cmd_pareto(int argc, char **argv) {
              "base frame).  Objectives default to the database's Pareto sweep; name them\n"
              "(metrics, '-' prefix to maximise) for other runs.\n\n"
              "  --out DIR          output folder (default: beside the database, DB-pareto/)\n"
-             "  --objectives LIST  comma-separated metric names\n"
+             "  --objectives LIST  comma-separated metric names ('-' maximise); with --run\n"
+             "                     the metrics the sweep reads for the problem's objectives\n"
              "  --run PROBLEM      run the epsilon-constraint sweep of a problem with 2-3\n"
              "                     objectives first (docs/optimisation.md), then export\n"
              "  --points N         epsilon values per constrained objective (default 10)\n"
@@ -628,11 +657,6 @@ int ko_cmd_pareto(int argc, char **argv) {
     printf("merged %zu database(s) into %s: %lld run(s) added\n", n_inputs, db_out, added);
     return 0;
   }
-  if (run) {
-    if (db) return ko_cli_usage_error("pareto", usage, "--run takes its database with --db");
-    return cmd_run(run, db_out, out_dir, points, threads, mpi, subproblem, maxeval, json, quiet);
-  }
-  if (!db) return ko_cli_usage_error("pareto", usage, "no run database given");
   /* objectives named on the command line */
   char buf[512];
   const char *objs[KO_PARETO_MAX_OBJ];
@@ -646,6 +670,12 @@ int ko_cmd_pareto(int argc, char **argv) {
     }
     if (m < 2) return ko_cli_usage_error("pareto", usage, "--objectives: 2 or 3 names");
   }
+  if (run) {
+    if (db) return ko_cli_usage_error("pareto", usage, "--run takes its database with --db");
+    return cmd_run(run, db_out, out_dir, points, threads, mpi, subproblem, maxeval, json, quiet,
+                   objs_text ? objs : NULL, m);
+  }
+  if (!db) return ko_cli_usage_error("pareto", usage, "no run database given");
   char outbuf[KO_OPT_PATH_MAX + 16];
   if (!out_dir) {
     snprintf(outbuf, sizeof outbuf, "%s", db);

@@ -141,8 +141,15 @@ ko_status ko_pareto_analytic_evaluator_create(const ko_problem *p, ko_evaluator 
 int ko_pareto_analytic_known(const char *function);
 
 /* Metric an objective reads: ko_objective_name(kind) for the kart
- * objectives, "f1", "f2", "f3" (in order of appearance) for analytic ones. */
+ * objectives, "f1", "f2", "f3" (in order of appearance) for analytic ones;
+ * the evaluator's metric of that name, or else the first whose name is it
+ * followed by '_' and a unit ("corner_time" -> "corner_time_s"). */
 void ko_pareto_objective_metric(const ko_problem *p, size_t j, char *buf, size_t size);
+/* Index of that metric in metric_names[n], or -1. */
+int ko_pareto_find_metric(const char *const *metric_names, size_t n, const char *name);
+/* Sense of a metric: that of the kart objective it names ("frame_mass_kg":
+ * +1 minimise, "peak_lateral_accel_m_per_s2": -1 maximise), else +1. */
+int ko_pareto_metric_sense(const char *name);
 
 /* Sub-problems of a sweep with m objectives and n_eps grid values per
  * constrained objective: k = 0..m-1 the anchors (single-objective optimum
@@ -171,6 +178,11 @@ typedef struct ko_pareto_sweep_options {
   long subproblem;            /* -1: all; k >= 0: the 2m anchors and then only k (Slurm) */
   int mpi;                    /* 1: split the sub-problems over MPI ranks (KO_HAVE_MPI) */
   ko_evaluator_factory make_evaluator;
+  /* NULL, or one metric name per objective read instead of the objective's
+   * default metric ("inner_rear_max_lift_m" for inner_rear_lift), with an
+   * optional '-'/'+' prefix forcing maximise/minimise (default: the
+   * problem objective's sense) */
+  const char *const *objective_metrics;
   volatile sig_atomic_t *stop; /* Ctrl-C: stop cleanly */
   void (*progress)(void *user, const ko_pareto_progress *p); /* may be NULL; called from
                                                               worker threads, serialised */

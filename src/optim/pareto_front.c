@@ -121,6 +121,25 @@ ko_status ko_pareto_hv_normalised(const double *fmin, size_t n, int m, const dou
   return s;
 }
 
+int ko_pareto_find_metric(const char *const *metric_names, size_t n, const char *name) {
+  for (size_t i = 0; i < n; i++)
+    if (!strcmp(metric_names[i], name)) return (int)i;
+  size_t l = strlen(name);
+  for (size_t i = 0; i < n; i++)
+    if (!strncmp(metric_names[i], name, l) && metric_names[i][l] == '_') return (int)i;
+  return -1;
+}
+
+int ko_pareto_metric_sense(const char *name) {
+  for (int k = 0; k <= KO_OBJ_FRAME_MASS; k++) {
+    const char *o = ko_objective_name((ko_objective_kind)k);
+    size_t l = strlen(o);
+    if (!strncmp(name, o, l) && (name[l] == '\0' || name[l] == '_'))
+      return ko_objective_sense((ko_objective_kind)k);
+  }
+  return 1;
+}
+
 /* A feasible evaluation kept while reading. */
 typedef struct row {
   long long run_id, seq;
@@ -203,10 +222,12 @@ ko_status ko_pareto_front_read(sqlite3 *db, const char *db_path, const long long
   }
   int obj_metric[KO_PARETO_MAX_OBJ];
   for (int j = 0; j < m; j++) {
-    obj_metric[j] = -1;
-    for (size_t i = 0; i < F->n_metrics; i++)
-      if (!strcmp(F->metric_names[i], names[j])) obj_metric[j] = (int)i;
-    if (obj_metric[j] < 0) {
+    obj_metric[j] = ko_pareto_find_metric((const char *const *)F->metric_names, F->n_metrics,
+                                          names[j]);
+    if (obj_metric[j] >= 0)
+      snprintf(F->objective_names[j], sizeof F->objective_names[j], "%s",
+               F->metric_names[obj_metric[j]]);
+    else {
       char list[512] = "";
       for (size_t i = 0; i < F->n_metrics; i++) {
         strncat(list, i ? ", " : "", sizeof list - strlen(list) - 1);
@@ -442,8 +463,7 @@ ko_status ko_pareto_front_load(const char *db_path, const char *const *objective
       int forced = 0;
       if (o[0] == '-' || o[0] == '+') forced = o[0] == '-' ? -1 : 1, o++;
       snprintf(names[j], sizeof names[j], "%s", o);
-      int kind = ko_objective_from_name(o);
-      senses[j] = forced ? forced : kind >= 0 ? ko_objective_sense((ko_objective_kind)kind) : 1;
+      senses[j] = forced ? forced : ko_pareto_metric_sense(o);
     }
   }
   s = ko_pareto_front_read(db, db_path, NULL, 0, sweep_id, (const char(*)[64])names, senses, m,

@@ -128,6 +128,7 @@ static void task_setup(sweep *S, sub_task *T) {
   const ko_problem *p = S->p;
   T->q = *p;
   T->spec = p->objectives[T->primary];
+  T->spec.sense = S->senses[T->primary]; /* may be forced by objective_metrics */
   T->q.objectives = &T->spec;
   T->q.n_objectives = 1;
   ko_sha256 h;
@@ -136,6 +137,11 @@ static void task_setup(sweep *S, sub_task *T) {
   snprintf(head, sizeof head, "%s|pareto|n_eps=%zu|k=%zu|primary=%d|neps=%d|con=%d,%d|",
            p->inputs_hash, S->n_eps, T->k, T->primary, T->n_eps, T->con_obj[0], T->con_obj[1]);
   ko_sha256_update(&h, head, strlen(head));
+  for (int j = 0; j < S->m; j++) {
+    char o[80];
+    snprintf(o, sizeof o, "%+d%s|", S->senses[j], S->names[j]);
+    ko_sha256_update(&h, o, strlen(o));
+  }
   ko_sha256_update(&h, T->eps, sizeof(double) * (size_t)T->n_eps);
   ko_sha256_update(&h, T->scale, sizeof(double) * (size_t)T->n_eps);
   if (T->x0) ko_sha256_update(&h, T->x0, sizeof(double) * p->n_vars);
@@ -347,9 +353,12 @@ static ko_status run_phase(sweep *S, sqlite3 *sdb, ko_rundb *rdb, size_t n, ko_c
 static ko_status begin_sweep(sweep *S, sqlite3 *sdb, ko_ctx *ctx) {
   const ko_problem *p = S->p;
   char settings[1024], key[65];
-  snprintf(settings, sizeof settings, "%s|pareto|alg=%d|local=%d|maxeval=%ld|seed=%lu|n_eps=%zu",
-           p->inputs_hash, p->alg.algorithm, p->alg.local_algorithm, p->alg.maxeval,
-           p->alg.seed, S->n_eps);
+  int w = snprintf(settings, sizeof settings,
+                   "%s|pareto|alg=%d|local=%d|maxeval=%ld|seed=%lu|n_eps=%zu", p->inputs_hash,
+                   p->alg.algorithm, p->alg.local_algorithm, p->alg.maxeval, p->alg.seed,
+                   S->n_eps);
+  for (int j = 0; j < S->m && w > 0 && (size_t)w < sizeof settings; j++)
+    w += snprintf(settings + w, sizeof settings - (size_t)w, "|%+d%s", S->senses[j], S->names[j]);
   ko_sha256_hex(settings, strlen(settings), key);
   json_t *jn = json_array(), *js = json_array();
   for (int j = 0; j < S->m; j++) {
@@ -478,9 +487,14 @@ ko_status ko_pareto_sweep_run(const ko_problem *p, const ko_pareto_sweep_options
   for (int j = 0; j < m; j++) {
     ko_pareto_objective_metric(p, (size_t)j, S.names[j], sizeof S.names[j]);
     S.senses[j] = p->objectives[j].sense;
-    int found = -1;
-    for (size_t i = 0; i < S.evs[0]->n_metrics; i++)
-      if (!strcmp(S.evs[0]->metric_names[i], S.names[j])) found = (int)i;
+    if (opt->objective_metrics && opt->objective_metrics[j]) {
+      const char *o = opt->objective_metrics[j];
+      if (o[0] == '-' || o[0] == '+') S.senses[j] = o[0] == '-' ? -1 : 1, o++;
+      snprintf(S.names[j], sizeof S.names[j], "%s", o);
+    }
+    int found = ko_pareto_find_metric(S.evs[0]->metric_names, S.evs[0]->n_metrics, S.names[j]);
+    if (found >= 0) /* the metric's full name ("corner_time_s") */
+      snprintf(S.names[j], sizeof S.names[j], "%s", S.evs[0]->metric_names[found]);
     if (found < 0) {
       const ko_src_pos *w = &p->objectives[j].where;
       s = ko_fail_at(ctx, KO_ERR_INPUT, w->file[0] ? w->file : p->path, w->line, w->column,

@@ -1,0 +1,21 @@
+# Pareto front of inner-rear lift against peak lateral acceleration (both
+# maximised) on the reference kart through the paper's three-phase corner
+# (docs/optimisation.md, "Pareto fronts"): principal structure and rear
+# axle sizes within the regulations, a frame-mass cap.  Run it with
+#   kartopt pareto --run objectives/pareto-lift-ay.yaml --threads 2
+name: pareto-lift-ay
+frame: ../frames/paper-kart.yaml
+vehicle: reference-vehicle.yaml
+maneuver: maneuvers/paper-corner.yaml
+variables:
+  - group: main
+    od_mm: {lower: 28, upper: 32, start: 32}
+    t_mm: {lower: 1.5, upper: 2.5, start: 2}
+  - group: axle
+    od_mm: {lower: 40, upper: 50, start: 45}
+    t_mm: {lower: 2.9, upper: 4.0, start: 3}
+objective: [inner_rear_lift, peak_lateral_accel]
+constraints:
+  - {type: frame_mass, max_kg: 16.5}
+  - {type: no_rollover}
+algorithm: {name: LN_COBYLA, maxeval: 20, xtol_rel: 1.0e-3, seed: 1}
