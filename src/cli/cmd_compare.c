@@ -67,13 +67,13 @@ int ko_cmd_compare(int argc, char **argv) {
   } else if (as_json) {
     rc = ko_cli_print_json(ko_compare_json(rows, n, &man));
   } else {
-    printf("%-16s %12s %9s %9s %8s %8s %9s %9s %9s %9s  %s\n", "frame", "K_T Nmm/deg",
+    printf("%-16s %12s %9s %9s %8s %8s %9s %9s %9s %9s  %s\n", "frame", "bench K_T",
            "bend Hz", "twist Hz", "mass kg", "ay g", "lift s", "lift mm", "minFz N",
            "corner s", "status");
     for (size_t i = 0; i < n; i++) {
       const ko_compare_row *r = &rows[i];
       printf("%-16s %12.0f %9.1f %9.1f %8.2f %8.3f %9.3f %9.2f %9.1f %9.3f  %s\n", r->label,
-             r->hc.torsional_stiffness_Nmm_per_deg, r->bending_Hz, r->twisting_Hz,
+             r->bench_KT_Nmm_per_deg, r->bending_Hz, r->twisting_Hz,
              r->frame_mass_kg, r->met.peak_lateral_accel_g, r->met.inner_rear_lift_time_s,
              r->met.inner_rear_max_lift_m * 1e3, r->met.inner_rear_min_load_N,
              man.kind == KO_MANEUVER_CORNER ? r->met.corner_time_s : 0.0,

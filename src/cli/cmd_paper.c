@@ -247,7 +247,7 @@ static int write_report(const char *dir, const bench_side b[2], const modes_summ
               "min inner-rear load (N) |\n|---|---|---|---|---|---|\n");
   for (int i = 0; i < 4; i++)
     fprintf(md, "| %d | %.0f | %.3f | %.3f | %.2f | %.1f |\n", i + 1,
-            rows[i].hc.torsional_stiffness_Nmm_per_deg, rows[i].met.peak_lateral_accel_g,
+            rows[i].bench_KT_Nmm_per_deg, rows[i].met.peak_lateral_accel_g,
             rows[i].met.inner_rear_lift_time_s, rows[i].met.inner_rear_max_lift_m * 1e3,
             rows[i].met.inner_rear_min_load_N);
   fprintf(md,

@@ -34,6 +34,18 @@ static ko_status first_modes(const ko_frame *f, size_t count, double *bend, doub
   return KO_OK;
 }
 
+/* K_T = F b^2 / dy of the paper's bench test (case bench-left), or NAN. */
+static ko_status bench_stiffness(const ko_frame *f, double *KT, ko_ctx *ctx) {
+  const ko_load_case *lc = ko_frame_find_case(f, "bench-left");
+  *KT = NAN;
+  if (!lc || lc->torsion_node < 0) return KO_OK;
+  ko_static_result *r = NULL;
+  ko_status st = ko_static_solve(f, lc, &r, ctx);
+  if (!st) *KT = r->torsional_stiffness_Nmm_per_deg;
+  ko_static_result_destroy(&r);
+  return st;
+}
+
 static ko_status run_one(const char *path, const ko_maneuver *man,
                          const ko_compare_options *opt, ko_compare_row *row, ko_ctx *ctx) {
   ko_frame *frame = NULL;
@@ -44,6 +56,7 @@ static ko_status run_one(const char *path, const ko_maneuver *man,
   ko_status st = ko_cli_load_frame(path, &frame, ctx);
   if (!st) st = ko_io_read_vehicle(path, frame, &veh, ctx);
   if (!st) st = ko_fem_condense(frame, &row->hc, ctx);
+  if (!st) st = bench_stiffness(frame, &row->bench_KT_Nmm_per_deg, ctx);
   if (!st) {
     double *gm = ko_calloc(ctx, frame->n_groups ? frame->n_groups : 1, sizeof *gm);
     st = gm ? ko_frame_group_masses(frame, gm, &row->frame_mass_kg, ctx) : ctx->status;
@@ -117,6 +130,8 @@ json_t *ko_compare_json(const ko_compare_row *rows, size_t n, const ko_maneuver 
     json_t *j = json_object(), *wr = json_array();
     json_object_set_new(j, "frame", json_string(r->label));
     json_object_set_new(j, "path", json_string(r->path));
+    json_object_set_new(j, "bench_torsional_stiffness_Nmm_per_deg",
+                        num(r->bench_KT_Nmm_per_deg));
     json_object_set_new(j, "torsional_stiffness_Nmm_per_deg",
                         num(r->hc.torsional_stiffness_Nmm_per_deg));
     json_object_set_new(j, "twist_stiffness_N_per_m", num(r->hc.twist_stiffness_N_per_m));
@@ -158,33 +173,35 @@ static ko_status write_tables(const char *dir, const ko_compare_row *rows, size_
     if (md) fclose(md);
     return ko_fail(ctx, KO_ERR_IO, "cannot write the tables in %s", dir);
   }
-  fprintf(csv, "frame,torsional_stiffness,wheel_rate_FL,wheel_rate_FR,wheel_rate_RL,"
+  fprintf(csv, "frame,bench_torsional_stiffness,hub_torsional_stiffness,twist_stiffness,wheel_rate_FL,wheel_rate_FR,wheel_rate_RL,"
                "wheel_rate_RR,first_bending,first_twisting,frame_mass,peak_lateral_accel,"
                "inner_rear_lift_time,inner_rear_max_lift,inner_rear_min_load,corner_time,"
                "status\n"
-               ",N mm/deg,N/m,N/m,N/m,N/m,Hz,Hz,kg,g,s,mm,N,s,\n");
+               ",N mm/deg,N mm/deg,N/m,N/m,N/m,N/m,N/m,Hz,Hz,kg,g,s,mm,N,s,\n");
   fprintf(md, "Maneuver `%s`.\n\n"
-              "| frame | K_T (N mm/deg) | wheel rates FL/FR/RL/RR (N/mm) | bending (Hz) | "
+              "| frame | bench K_T (N mm/deg) | hub K_T (N mm/deg) | twist (N/mm) | wheel rates FL/FR/RL/RR (N/mm) | bending (Hz) | "
               "twisting (Hz) | mass (kg) | peak a_y (g) | inner-rear lift (s) | "
               "lift height (mm) | min inner-rear load (N) | corner time (s) | status |\n"
-              "|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
           man->name);
   for (size_t i = 0; i < n; i++) {
     const ko_compare_row *r = &rows[i];
     const ko_hub_compliance *h = &r->hc;
     double ct = man->kind == KO_MANEUVER_CORNER ? r->met.corner_time_s : NAN;
-    fprintf(csv, "%s,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,"
+    fprintf(csv, "%s,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,"
                  "%.10g,%s\n",
-            r->label, h->torsional_stiffness_Nmm_per_deg, h->wheel_rate_N_per_m[0],
+            r->label, r->bench_KT_Nmm_per_deg, h->torsional_stiffness_Nmm_per_deg,
+            h->twist_stiffness_N_per_m, h->wheel_rate_N_per_m[0],
             h->wheel_rate_N_per_m[1], h->wheel_rate_N_per_m[2], h->wheel_rate_N_per_m[3],
             r->bending_Hz, r->twisting_Hz, r->frame_mass_kg, r->met.peak_lateral_accel_g,
             r->met.inner_rear_lift_time_s, r->met.inner_rear_max_lift_m * 1e3,
             r->met.inner_rear_min_load_N, ct, ko_status_token(r->met.status));
     char ct_text[32] = "-";
     if (isfinite(ct)) snprintf(ct_text, sizeof ct_text, "%.3f", ct);
-    fprintf(md, "| %s | %.0f | %.1f / %.1f / %.1f / %.1f | %.1f | %.1f | %.2f | %.3f | %.3f | "
+    fprintf(md, "| %s | %.0f | %.0f | %.1f | %.1f / %.1f / %.1f / %.1f | %.1f | %.1f | %.2f | %.3f | %.3f | "
                 "%.2f | %.1f | %s | %s |\n",
-            r->label, h->torsional_stiffness_Nmm_per_deg, h->wheel_rate_N_per_m[0] * 1e-3,
+            r->label, r->bench_KT_Nmm_per_deg, h->torsional_stiffness_Nmm_per_deg,
+            h->twist_stiffness_N_per_m * 1e-3, h->wheel_rate_N_per_m[0] * 1e-3,
             h->wheel_rate_N_per_m[1] * 1e-3, h->wheel_rate_N_per_m[2] * 1e-3,
             h->wheel_rate_N_per_m[3] * 1e-3, r->bending_Hz, r->twisting_Hz, r->frame_mass_kg,
             r->met.peak_lateral_accel_g, r->met.inner_rear_lift_time_s,

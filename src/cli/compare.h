@@ -15,6 +15,7 @@ typedef struct ko_compare_row {
   char label[KO_NAME_MAX]; /* file name without directory and extension */
   char path[1024];
   ko_hub_compliance hc;
+  double bench_KT_Nmm_per_deg; /* static bench test (case bench-left), NAN without one */
   double frame_mass_kg;
   double bending_Hz;  /* first out-of-plane bending mode, NAN if none found */
   double twisting_Hz; /* first twisting mode, NAN if none found */
