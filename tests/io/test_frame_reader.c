@@ -177,5 +177,24 @@ int main(void) {
   }
   ko_frame_destroy(&soft);
   ko_frame_destroy(&f);
+
+  /* Allocation failure at every allocation of reading the extending file:
+   * always KO_ERR_NOMEM, never a frame, nothing leaked (ASan build). */
+  ko_test_path("tests/data/frames/small-soft.yaml", path, sizeof path);
+  ko_ctx_init(&ctx);
+  KO_CHECK_OK(ko_io_read_frame(path, &soft, &ctx), &ctx);
+  long n_alloc = ctx.alloc_count;
+  ko_frame_destroy(&soft);
+  KO_CHECK(n_alloc > 50);
+  int bad = 0;
+  for (long k = 1; k <= n_alloc; k++) {
+    ko_ctx_init(&ctx);
+    ctx.fail_alloc_after = k;
+    ko_frame *g = NULL;
+    ko_status st = ko_io_read_frame(path, &g, &ctx);
+    if (st != KO_ERR_NOMEM || g != NULL) bad++;
+    ko_frame_destroy(&g);
+  }
+  KO_CHECK(bad == 0);
   return ko_test_result();
 }
