@@ -125,15 +125,15 @@ int main(int argc, char **argv) {
   ko_condenser *cond = NULL;
   ko_hub_compliance hc;
   if (ko_condenser_create(frame, &cond, &ctx)) return die("condenser", &ctx);
-  for (int r = 0; r < RUNS; r++) {
-    double t0 = ko_seconds();
+  for (int r = 0; r < RUNS; r++) { /* CPU time: the machine may be shared */
+    double t0 = cpu_seconds();
     for (int i = 0; i < reps; i++)
       if (ko_condenser_run(cond, frame, &hc, &ctx)) return die("condenser", &ctx);
-    cond_r[r] = (ko_seconds() - t0) / reps;
-    t0 = ko_seconds();
+    cond_r[r] = (cpu_seconds() - t0) / reps;
+    t0 = cpu_seconds();
     for (int i = 0; i < reps; i++)
       if (ko_fem_condense(frame, &hc, &ctx)) return die("condense", &ctx);
-    cond_n[r] = (ko_seconds() - t0) / reps;
+    cond_n[r] = (cpu_seconds() - t0) / reps;
   }
   ko_condenser_destroy(&cond);
   /* simulation of the first maneuver with this compliance */
@@ -164,7 +164,7 @@ int main(int argc, char **argv) {
     if (ko_rundb_begin_run(db, p, kev, &run_id, &resumed, &ctx)) return die("db", &ctx);
     double x[16] = {0}, g[16] = {0}, m[64] = {0};
     for (int r = 0; r < RUNS; r++) {
-      double t0 = ko_seconds();
+      double t0 = cpu_seconds();
       for (int i = 0; i < reps; i++) {
         ko_eval_record rec = {0};
         rec.seq = r * reps + i; rec.phase = "search"; rec.x = x; rec.n = p->n_vars;
@@ -172,7 +172,7 @@ int main(int argc, char **argv) {
         rec.metrics = m; rec.k = kev->n_metrics; rec.feasible = 1; rec.message = "";
         if (ko_rundb_add_eval(db, run_id, kev->metric_names, &rec, &ctx)) return die("db", &ctx);
       }
-      db_t[r] = (ko_seconds() - t0) / reps;
+      db_t[r] = (cpu_seconds() - t0) / reps;
     }
     ko_rundb_close(&db);
     ko_evaluator_destroy(&kev);
@@ -185,22 +185,25 @@ int main(int argc, char **argv) {
   }
   double ar = median(asm_r, RUNS), fr = median(fac_r, RUNS), sr = median(sol_r, RUNS);
   double an = median(asm_n, RUNS), fn = median(fac_n, RUNS), sn = median(sol_n, RUNS);
-  double cr = median(cond_r, RUNS), cn = median(cond_n, RUNS), simm = median(sim_t, RUNS);
+  double cr = median(cond_r, RUNS), cn = median(cond_n, RUNS), simw = median(sim_t, RUNS);
+  double simm = median(sim_c, RUNS);
   double dbm = median(db_t, RUNS);
-  printf("\nstage (per evaluation, ms)           symbolic reused   rebuilt   ratio\n");
+  printf("\nstage (per evaluation, ms; the first three wall time from the FEM's own\n"
+         "counters, the rest CPU time of this process)  symbolic reused   rebuilt   ratio\n");
   printf("  assembly (+ pattern/symbolic)      %10.3f   %10.3f   %5.2f\n", ar * 1e3, an * 1e3, an / ar);
   printf("  numeric factorisation              %10.3f   %10.3f   %5.2f\n", fr * 1e3, fn * 1e3, fn / fr);
   printf("  four hub solves                    %10.3f   %10.3f   %5.2f\n", sr * 1e3, sn * 1e3, sn / sr);
   printf("  condensation (library)             %10.3f   %10.3f   %5.2f\n", cr * 1e3, cn * 1e3, cn / cr);
-  printf("  simulation (%s: %zu runs, %zu steps in the last)  %.3f (CPU %.3f)\n", man[0].name,
-         met.n_runs, met.n_steps, simm * 1e3, median(sim_c, RUNS) * 1e3);
+  printf("  simulation (%s: %zu runs, %zu steps in the last)  %.3f (wall %.3f)\n", man[0].name,
+         met.n_runs, met.n_steps, simm * 1e3, simw * 1e3);
   printf("  run-database insert                %10.3f\n", dbm * 1e3);
   double tot_r = cr + simm + dbm, tot_n = cn + simm + dbm;
   printf("  total                              %10.3f   %10.3f   %5.2f\n", tot_r * 1e3, tot_n * 1e3,
          tot_n / tot_r);
-  printf("  => %.1f evaluations/s with reuse, %.1f rebuilt; simulation is %.0f %% of an "
-         "evaluation\n", 1 / tot_r, 1 / tot_n, 100 * simm / tot_r);
-  printf("     without simulation (FEM + database only): %.0f evaluations/s\n", 1 / (cr + dbm));
+  printf("  => %.2f evaluations per CPU second with reuse, %.2f rebuilt; the simulation is "
+         "%.1f %% of an evaluation\n", 1 / tot_r, 1 / tot_n, 100 * simm / tot_r);
+  printf("     without the simulation (condensation + database): %.0f evaluations/s with reuse, "
+         "%.0f rebuilt\n", 1 / (cr + dbm), 1 / (cn + dbm));
 
   /* ---- the whole evaluator on random designs ------------------------------ */
   for (int coarse = 0; coarse <= 1; coarse++) {
