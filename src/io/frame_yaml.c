@@ -373,8 +373,9 @@ static ko_status parse_mesh(reader *r, const ko_ynode *n) {
   if (!st)
     st = ko_yaml_opt_number(n, "max_bend_angle_deg", KO_DEG, KO_Y_POSITIVE, &r->max_bend_rad,
                             r->ctx);
-  if (!st && r->max_bend_rad > KO_PI / 2)
-    st = ko_yaml_fail(r->ctx, n, "max_bend_angle_deg must be at most 90");
+  ko_ynode vb;
+  if (!st && r->max_bend_rad > KO_PI / 2 && ko_yaml_get(n, "max_bend_angle_deg", &vb))
+    st = ko_yaml_fail(r->ctx, &vb, "max_bend_angle_deg must be at most 90");
   r->mesh_at = *n;
   return st;
 }
