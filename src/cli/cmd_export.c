@@ -1,0 +1,172 @@
+/* kartopt export FRAME --bdf FILE | --vtk FILE: hands a frame (YAML or BDF)
+ * to Nastran (a SOL 101 deck with the bench load case) or to ParaView (the
+ * frame with tube radius, group and member fields).  Formats in
+ * docs/nastran.md and io.h. */
+#include <stdio.h>
+#include <string.h>
+
+#include "cli/cli.h"
+#include "io/io.h"
+
+const char ko_cmd_export_summary[] = "write the frame as Nastran bulk data (SOL 101) or VTK";
+
+static const char usage[] =
+    "kartopt export FRAME [--bdf FILE] [--vtk FILE] [--case NAME] [--format F] [--json]\n"
+    "  FRAME          frame file (.yaml, or Nastran .bdf/.dat)\n"
+    "  --bdf FILE     write a Nastran SOL 101 input deck (SI units)\n"
+    "  --vtk FILE     write the frame for ParaView (.vtu XML, or legacy if FILE ends .vtk)\n"
+    "  --case NAME    the load case of the deck's SUBCASE (default: every case); with\n"
+    "                 --vtk, also its static response: point fields displacement_m and\n"
+    "                 rotation_rad, cell field von_mises_Pa (largest of both ends)\n"
+    "  --format F     BDF field format: large (default, 16 columns), small (8), free (commas)\n"
+    "  --json         one JSON object on stdout\n"
+    "at least one of --bdf and --vtk is needed";
+
+static int has_suffix(const char *s, const char *suffix) {
+  size_t n = strlen(s), k = strlen(suffix);
+  if (n < k) return 0;
+  for (size_t i = 0; i < k; i++) {
+    char c = s[n - k + i];
+    if (c >= 'A' && c <= 'Z') c = (char)(c - 'A' + 'a');
+    if (c != suffix[i]) return 0;
+  }
+  return 1;
+}
+
+int ko_cmd_export(int argc, char **argv) {
+  const char *path = NULL, *bdf = NULL, *vtk = NULL, *case_name = NULL;
+  ko_bdf_format fmt = KO_BDF_LARGE;
+  int as_json = 0;
+  for (int i = 1; i < argc; i++) {
+    const char *a = argv[i];
+    if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
+      printf("usage: %s\n\n%s\n", usage, ko_cmd_export_summary);
+      return 0;
+    } else if (!strcmp(a, "--json")) {
+      as_json = 1;
+    } else if (!strcmp(a, "--bdf") || !strcmp(a, "--vtk") || !strcmp(a, "--case") ||
+               !strcmp(a, "--format")) {
+      if (i + 1 >= argc || !argv[i + 1][0])
+        return ko_cli_usage_error("export", usage, "%s needs a value", a);
+      const char *v = argv[++i];
+      if (!strcmp(a, "--bdf")) bdf = v;
+      else if (!strcmp(a, "--vtk")) vtk = v;
+      else if (!strcmp(a, "--case")) case_name = v;
+      else if (!strcmp(v, "large")) fmt = KO_BDF_LARGE;
+      else if (!strcmp(v, "small")) fmt = KO_BDF_SMALL;
+      else if (!strcmp(v, "free")) fmt = KO_BDF_FREE;
+      else
+        return ko_cli_usage_error("export", usage, "--format is large, small or free, not '%s'",
+                                  v);
+    } else if (a[0] == '-') {
+      return ko_cli_usage_error("export", usage, "unknown option '%s'", a);
+    } else if (path) {
+      return ko_cli_usage_error("export", usage, "one frame file only");
+    } else {
+      path = a;
+    }
+  }
+  if (!path) return ko_cli_usage_error("export", usage, "a frame file is needed");
+  if (!bdf && !vtk) return ko_cli_usage_error("export", usage, "give --bdf FILE or --vtk FILE");
+
+  ko_ctx ctx;
+  ko_ctx_init(&ctx);
+  ko_frame *f = NULL;
+  ko_bdf_report rep;
+  memset(&rep, 0, sizeof rep);
+  int from_bdf = has_suffix(path, ".bdf") || has_suffix(path, ".dat");
+  ko_status st = from_bdf ? ko_io_read_bdf_ex(path, &f, &rep, &ctx) : ko_cli_load_frame(path, &f, &ctx);
+  if (st) return ko_cli_fail("export", &ctx);
+  if (from_bdf && rep.n_unsupported)
+    fprintf(stderr, "kartopt export: warning: %s: %zu cards not modelled: %s\n", path,
+            rep.n_unsupported, rep.unsupported);
+  if (from_bdf && rep.n_notes)
+    fprintf(stderr, "kartopt export: note: %s: %s\n", path, rep.notes);
+  if (bdf && ko_io_write_bdf_fmt(f, case_name, fmt, bdf, &ctx)) {
+    ko_frame_destroy(&f);
+    return ko_cli_fail("export", &ctx);
+  }
+  ko_static_result *res = NULL;
+  double *vm = NULL;
+  if (vtk && case_name) {
+    const ko_load_case *lc = ko_frame_find_case(f, case_name);
+    if (!lc) {
+      ko_fail(&ctx, KO_ERR_INPUT, "frame '%s' has no load case '%s'", f->name, case_name);
+    } else if (!ko_static_solve(f, lc, &res, &ctx)) {
+      vm = ko_calloc(&ctx, f->n_elements ? f->n_elements : 1, sizeof *vm);
+      for (size_t e = 0; vm && e < f->n_elements; e++)
+        vm[e] = res->elements[e].von_mises_Pa[0] > res->elements[e].von_mises_Pa[1]
+                    ? res->elements[e].von_mises_Pa[0]
+                    : res->elements[e].von_mises_Pa[1];
+    }
+    if (ctx.status) {
+      ko_static_result_destroy(&res);
+      ko_frame_destroy(&f);
+      return ko_cli_fail("export", &ctx);
+    }
+  }
+  if (vtk) {
+    ko_vtk_field pf[2], cf[1];
+    ko_vtk_fields fields = {pf, 0, cf, 0};
+    if (res) {
+      pf[0] = (ko_vtk_field){"displacement_m", res->u_full, 3, 6};
+      pf[1] = (ko_vtk_field){"rotation_rad", res->u_full + 3, 3, 6};
+      cf[0] = (ko_vtk_field){"von_mises_Pa", vm, 1, 0};
+      fields.n_point = 2;
+      fields.n_cell = 1;
+    }
+    st = ko_io_write_vtk(f, &fields, vtk, &ctx);
+    ko_free(vm);
+    if (st) {
+      ko_static_result_destroy(&res);
+      ko_frame_destroy(&f);
+      return ko_cli_fail("export", &ctx);
+    }
+  }
+  size_t n_cells = f->n_elements;
+  for (size_t l = 0; l < f->n_links; l++) n_cells += f->links[l].n_dependent;
+  int rc = 0;
+  if (as_json) {
+    json_t *o = json_object(), *cases = json_array();
+    json_object_set_new(o, "frame", json_string(f->name));
+    json_object_set_new(o, "nodes", json_integer((json_int_t)f->n_nodes));
+    json_object_set_new(o, "elements", json_integer((json_int_t)f->n_elements));
+    json_object_set_new(o, "rigid_links", json_integer((json_int_t)f->n_links));
+    json_object_set_new(o, "masses", json_integer((json_int_t)f->n_masses));
+    for (size_t i = 0; i < f->n_cases; i++)
+      if (!case_name || !strcmp(case_name, f->cases[i].name))
+        json_array_append_new(cases, json_string(f->cases[i].name));
+    json_object_set_new(o, "cases", cases);
+    if (bdf) {
+      json_object_set_new(o, "bdf", json_string(bdf));
+      json_object_set_new(o, "bdf_format", json_string(fmt == KO_BDF_LARGE   ? "large"
+                                                       : fmt == KO_BDF_SMALL ? "small"
+                                                                             : "free"));
+    }
+    if (vtk) {
+      json_object_set_new(o, "vtk", json_string(vtk));
+      json_object_set_new(o, "vtk_cells", json_integer((json_int_t)n_cells));
+      if (res) json_object_set_new(o, "max_von_mises_Pa", json_real(res->max_von_mises_Pa));
+    }
+    if (from_bdf) {
+      json_object_set_new(o, "bdf_cards_read", json_integer((json_int_t)rep.n_cards));
+      json_object_set_new(o, "bdf_unsupported", json_string(rep.unsupported));
+      json_object_set_new(o, "bdf_notes", json_string(rep.notes));
+    }
+    rc = ko_cli_print_json(o);
+  } else {
+    printf("frame %s: %zu nodes, %zu elements, %zu rigid links, %zu masses\n", f->name,
+           f->n_nodes, f->n_elements, f->n_links, f->n_masses);
+    if (bdf)
+      printf("  Nastran SOL 101 deck (%s field, SI units): %s%s%s\n",
+             fmt == KO_BDF_LARGE ? "large" : fmt == KO_BDF_SMALL ? "small" : "free", bdf,
+             case_name ? ", case " : "", case_name ? case_name : "");
+    if (vtk) printf("  VTK (%zu points, %zu cells): %s\n", f->n_nodes, n_cells, vtk);
+    if (res)
+      printf("  with the static response of case %s: peak von Mises %.1f MPa\n", case_name,
+             res->max_von_mises_Pa / KO_MPA);
+  }
+  ko_static_result_destroy(&res);
+  ko_frame_destroy(&f);
+  return rc;
+}
