@@ -223,7 +223,58 @@ static void test_symmetry_rigid_mass(void) {
   ko_frame_destroy(&f);
 }
 
+/* Section forces and wall stress of a cantilever under a combined tip load
+ * (Px, Py, Pz, T): at the root N = Px (tension), |V| = sqrt(Py^2 + Pz^2),
+ * torque T, |My| = L |Pz|, |Mz| = L |Py|;
+ * sigma = N/A + sqrt(My^2 + Mz^2) ro/I, tau = T ro/J + V/As, vm = sqrt(s^2 + 3 t^2). */
+static void test_stress(void) {
+  ko_ctx ctx;
+  ko_ctx_init(&ctx);
+  const double L = 0.7, od = 0.032, t = 0.002, Px = 500, Py = -120, Pz = 80, Tq = 30;
+  double a[3] = {0, 0, 0}, b[3] = {L, 0, 0}, ref[3] = {0, 1, 0};
+  ko_frame *f = straight(a, b, ref, 5, od, t, &ctx);
+  ko_section_props p;
+  ko_section_props_compute(&f->groups[0].section, &p, &ctx);
+  ko_support s = {.node = 0, .dofs = KO_DOF_ALL};
+  ko_fem_options o = {.supports = &s, .n_supports = 1};
+  ko_fem *fem = NULL;
+  size_t nf = 6 * f->n_nodes;
+  double *fv = calloc(nf, sizeof *fv), *u = calloc(nf, sizeof *u);
+  fv[nf - 6] = Px;
+  fv[nf - 5] = Py;
+  fv[nf - 4] = Pz;
+  fv[nf - 3] = Tq;
+  KO_CHECK_OK(ko_fem_create(f, &o, &fem, &ctx), &ctx);
+  KO_CHECK_OK(ko_fem_assemble(fem, f, &ctx), &ctx);
+  KO_CHECK_OK(ko_fem_factor(fem, &ctx), &ctx);
+  KO_CHECK_OK(ko_fem_solve(fem, fv, u, &ctx), &ctx);
+  ko_element_forces root, tip;
+  KO_CHECK_OK(ko_element_forces_compute(f, 0, u, &root, &ctx), &ctx);
+  KO_CHECK_OK(ko_element_forces_compute(f, f->n_elements - 1, u, &tip, &ctx), &ctx);
+  double V = hypot(Py, Pz), ro = od / 2;
+  KO_CHECK_CLOSE(root.N_N[0], Px, 1e-9, 0);
+  KO_CHECK_CLOSE(tip.N_N[1], Px, 1e-9, 0);
+  KO_CHECK_CLOSE(hypot(root.Vy_N[0], root.Vz_N[0]), V, 1e-9, 0);
+  KO_CHECK_CLOSE(fabs(root.T_Nm[0]), Tq, 1e-9, 0);
+  KO_CHECK_CLOSE(fabs(root.My_Nm[0]), L * fabs(Pz), 1e-9, 0);
+  KO_CHECK_CLOSE(fabs(root.Mz_Nm[0]), L * fabs(Py), 1e-9, 0);
+  KO_CHECK_CLOSE(hypot(tip.My_Nm[1], tip.Mz_Nm[1]), 0, 0, 1e-9 * L * V);
+  double sig = Px / p.A_m2 + L * V * ro / p.Iy_m4, tau = Tq * ro / p.J_m4 + V / p.Asy_m2;
+  KO_CHECK_CLOSE(root.von_mises_Pa[0], sqrt(sig * sig + 3 * tau * tau), 1e-9, 0);
+  double sig1 = Px / p.A_m2;
+  KO_CHECK_CLOSE(tip.von_mises_Pa[1], sqrt(sig1 * sig1 + 3 * tau * tau), 1e-9, 0);
+  /* an absent group carries nothing */
+  f->groups[0].present = 0;
+  KO_CHECK_OK(ko_element_forces_compute(f, 0, u, &root, &ctx), &ctx);
+  KO_CHECK(root.von_mises_Pa[0] == 0.0 && root.N_N[0] == 0.0);
+  free(fv);
+  free(u);
+  ko_fem_destroy(&fem);
+  ko_frame_destroy(&f);
+}
+
 int main(void) {
+  test_stress();
   test_closed_forms();
   test_orientation();
   test_symmetry_rigid_mass();
