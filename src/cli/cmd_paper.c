@@ -82,18 +82,53 @@ static ko_status modes(const ko_frame *f, modes_summary *out, ko_ctx *ctx) {
   return KO_OK;
 }
 
-/* One sine run of kartopt beside the bicycle model. */
+/* One sine amplitude: kartopt's full model (rear axle without differential,
+ * longitudinal slip) and its paper mode (rear tires lateral only, as the
+ * paper's model and the bicycle model) beside the linear bicycle model.
+ * Series are on the full run's time grid; peaks in deg/s and g, rms
+ * differences against the bicycle model. */
 typedef struct sine_cmp {
   double amp_sw_deg, amp_wheel_deg;
-  double peak_r_ko, peak_r_bm, peak_ay_ko, peak_ay_bm; /* deg/s, g */
-  double rms_r, rms_ay;                                /* differences, deg/s, g */
-  ko_history hist;
-  double *r_bm, *ay_bm, *t, *r_ko, *ay_ko;
+  double peak_r[3], peak_ay[3]; /* [0] full, [1] paper mode, [2] bicycle */
+  double rms_r[2], rms_ay[2];   /* full and paper mode against the bicycle */
+  size_t n;
+  double *t, *r[3], *ay[3];
 } sine_cmp;
 
 static void sine_free(sine_cmp *s) {
-  ko_history_free(&s->hist);
-  ko_free(s->r_bm); ko_free(s->ay_bm); ko_free(s->t); ko_free(s->r_ko); ko_free(s->ay_ko);
+  ko_free(s->t);
+  for (int k = 0; k < 3; k++) { ko_free(s->r[k]); ko_free(s->ay[k]); }
+}
+
+/* Runs m with paper mode pm and stores r, a_y (deg/s, g) on the grid t. */
+static ko_status sine_model(const ko_vehicle *veh, const double C[4][4], const ko_maneuver *base,
+                            int pm, sine_cmp *out, int k, ko_ctx *ctx) {
+  ko_maneuver m = *base;
+  m.sim.paper_mode = pm;
+  ko_sim *sim = NULL;
+  ko_metrics met;
+  ko_history h = {0};
+  ko_status st = ko_sim_create(veh, C, &sim, ctx);
+  if (!st) st = ko_sim_run(sim, &m, &met, &h, ctx);
+  ko_sim_destroy(&sim);
+  if (!st && k == 0) {
+    out->n = h.n_rows;
+    out->t = ko_calloc(ctx, out->n, sizeof(double));
+    if (!out->t) st = ctx->status;
+    for (size_t i = 0; !st && i < out->n; i++) out->t[i] = h.data[i * KO_H_NCOLS + KO_H_T];
+  }
+  if (!st) {
+    out->r[k] = ko_calloc(ctx, out->n, sizeof(double));
+    out->ay[k] = ko_calloc(ctx, out->n, sizeof(double));
+    if (!out->r[k] || !out->ay[k]) st = ctx->status;
+  }
+  for (size_t i = 0; !st && i < out->n; i++) {
+    size_t row = i < h.n_rows ? i : h.n_rows - 1;
+    out->r[k][i] = h.data[row * KO_H_NCOLS + KO_H_R] / KO_DEG;
+    out->ay[k][i] = h.data[row * KO_H_NCOLS + KO_H_AY] / KO_G_M_PER_S2;
+  }
+  ko_history_free(&h);
+  return st;
 }
 
 static ko_status sine_run(const ko_vehicle *veh, const double C[4][4], const ko_maneuver *base,
@@ -101,11 +136,8 @@ static ko_status sine_run(const ko_vehicle *veh, const double C[4][4], const ko_
   ko_maneuver m = *base;
   m.sine_amplitude_rad *= scale;
   if (dt_ms > 0) m.sim.dt_s = dt_ms * 1e-3;
-  ko_sim *sim = NULL;
-  ko_metrics met;
-  ko_status st = ko_sim_create(veh, C, &sim, ctx);
-  if (!st) st = ko_sim_run(sim, &m, &met, &out->hist, ctx);
-  ko_sim_destroy(&sim);
+  ko_status st = sine_model(veh, C, &m, 0, out, 0, ctx);
+  if (!st) st = sine_model(veh, C, &m, 1, out, 1, ctx);
   if (st) return st;
   /* the bicycle model's input: the mean road-wheel angle of the linkage */
   double amp_wheel = m.sine_amplitude_rad;
@@ -117,85 +149,104 @@ static ko_status sine_run(const ko_vehicle *veh, const double C[4][4], const ko_
   }
   ko_bicycle bm;
   ko_bicycle_from_vehicle(veh, m.speed0_m_per_s, &bm);
-  size_t n = out->hist.n_rows;
-  out->t = ko_calloc(ctx, n, sizeof(double));
-  out->r_bm = ko_calloc(ctx, n, sizeof(double));
-  out->ay_bm = ko_calloc(ctx, n, sizeof(double));
-  out->r_ko = ko_calloc(ctx, n, sizeof(double));
-  out->ay_ko = ko_calloc(ctx, n, sizeof(double));
-  if (!out->t || !out->r_bm || !out->ay_bm || !out->r_ko || !out->ay_ko) return ctx->status;
-  for (size_t i = 0; i < n; i++) {
-    out->t[i] = out->hist.data[i * KO_H_NCOLS + KO_H_T];
-    out->r_ko[i] = out->hist.data[i * KO_H_NCOLS + KO_H_R] / KO_DEG;
-    out->ay_ko[i] = out->hist.data[i * KO_H_NCOLS + KO_H_AY] / KO_G_M_PER_S2;
+  out->r[2] = ko_calloc(ctx, out->n, sizeof(double));
+  out->ay[2] = ko_calloc(ctx, out->n, sizeof(double));
+  if (!out->r[2] || !out->ay[2]) return ctx->status;
+  ko_bicycle_sine_response(&bm, amp_wheel, m.sine_period_s, m.sine_start_s, out->t, out->n,
+                           out->r[2], out->ay[2]);
+  for (size_t i = 0; i < out->n; i++) {
+    out->r[2][i] /= KO_DEG;
+    out->ay[2][i] /= KO_G_M_PER_S2;
   }
-  ko_bicycle_sine_response(&bm, amp_wheel, m.sine_period_s, m.sine_start_s, out->t, n,
-                           out->r_bm, out->ay_bm);
-  double sr = 0, sa = 0;
-  out->peak_r_ko = out->peak_r_bm = out->peak_ay_ko = out->peak_ay_bm = 0;
-  for (size_t i = 0; i < n; i++) {
-    out->r_bm[i] /= KO_DEG;
-    out->ay_bm[i] /= KO_G_M_PER_S2;
-    sr += pow(out->r_ko[i] - out->r_bm[i], 2);
-    sa += pow(out->ay_ko[i] - out->ay_bm[i], 2);
-    out->peak_r_ko = fmax(out->peak_r_ko, fabs(out->r_ko[i]));
-    out->peak_r_bm = fmax(out->peak_r_bm, fabs(out->r_bm[i]));
-    out->peak_ay_ko = fmax(out->peak_ay_ko, fabs(out->ay_ko[i]));
-    out->peak_ay_bm = fmax(out->peak_ay_bm, fabs(out->ay_bm[i]));
+  for (int k = 0; k < 3; k++) {
+    out->peak_r[k] = out->peak_ay[k] = 0;
+    for (size_t i = 0; i < out->n; i++) {
+      out->peak_r[k] = fmax(out->peak_r[k], fabs(out->r[k][i]));
+      out->peak_ay[k] = fmax(out->peak_ay[k], fabs(out->ay[k][i]));
+    }
   }
-  out->rms_r = sqrt(sr / (double)(n ? n : 1));
-  out->rms_ay = sqrt(sa / (double)(n ? n : 1));
+  for (int k = 0; k < 2; k++) {
+    double sr = 0, sa = 0;
+    for (size_t i = 0; i < out->n; i++) {
+      sr += pow(out->r[k][i] - out->r[2][i], 2);
+      sa += pow(out->ay[k][i] - out->ay[2][i], 2);
+    }
+    out->rms_r[k] = sqrt(sr / (double)(out->n ? out->n : 1));
+    out->rms_ay[k] = sqrt(sa / (double)(out->n ? out->n : 1));
+  }
   out->amp_sw_deg = m.sine_amplitude_rad / KO_DEG;
   out->amp_wheel_deg = amp_wheel / KO_DEG;
   return KO_OK;
 }
 
 static ko_status sine_plot(const char *dir, sine_cmp s[2], ko_ctx *ctx) {
+  static const char *const names[3] = {"kartopt (no differential)", "kartopt paper mode",
+                                       "linear bicycle"};
   char path[4200], title[4][128];
-  ko_plot_series r0[2] = {{"kartopt", s[0].t, s[0].r_ko, s[0].hist.n_rows, KO_PLOT_LINE},
-                          {"linear bicycle", s[0].t, s[0].r_bm, s[0].hist.n_rows, KO_PLOT_LINE}};
-  ko_plot_series a0[2] = {{"kartopt", s[0].t, s[0].ay_ko, s[0].hist.n_rows, KO_PLOT_LINE},
-                          {"linear bicycle", s[0].t, s[0].ay_bm, s[0].hist.n_rows, KO_PLOT_LINE}};
-  ko_plot_series r1[2] = {{"kartopt", s[1].t, s[1].r_ko, s[1].hist.n_rows, KO_PLOT_LINE},
-                          {"linear bicycle", s[1].t, s[1].r_bm, s[1].hist.n_rows, KO_PLOT_LINE}};
-  ko_plot_series a1[2] = {{"kartopt", s[1].t, s[1].ay_ko, s[1].hist.n_rows, KO_PLOT_LINE},
-                          {"linear bicycle", s[1].t, s[1].ay_bm, s[1].hist.n_rows, KO_PLOT_LINE}};
-  snprintf(title[0], sizeof title[0], "Yaw rate, sine steer %.1f deg (steering wheel)",
-           s[0].amp_sw_deg);
-  snprintf(title[1], sizeof title[1], "Lateral acceleration, sine steer %.1f deg", s[0].amp_sw_deg);
-  snprintf(title[2], sizeof title[2], "Yaw rate, sine steer %.2f deg (linear range)",
-           s[1].amp_sw_deg);
-  snprintf(title[3], sizeof title[3], "Lateral acceleration, sine steer %.2f deg", s[1].amp_sw_deg);
+  ko_plot_series sr[2][3], sa[2][3];
+  for (int a = 0; a < 2; a++)
+    for (int k = 0; k < 3; k++) {
+      sr[a][k] = (ko_plot_series){names[k], s[a].t, s[a].r[k], s[a].n, KO_PLOT_LINE};
+      sa[a][k] = (ko_plot_series){names[k], s[a].t, s[a].ay[k], s[a].n, KO_PLOT_LINE};
+    }
+  for (int a = 0; a < 2; a++) {
+    snprintf(title[2 * a], sizeof title[0], "Yaw rate, sine steer %.2f deg at the steering wheel",
+             s[a].amp_sw_deg);
+    snprintf(title[2 * a + 1], sizeof title[0], "Lateral acceleration, sine steer %.2f deg",
+             s[a].amp_sw_deg);
+  }
   ko_plot p[4] = {
-      {.title = title[0], .xlabel = "t (s)", .ylabel = "r (deg/s)", .series = r0, .n_series = 2},
-      {.title = title[1], .xlabel = "t (s)", .ylabel = "a_y (g)", .series = a0, .n_series = 2},
-      {.title = title[2], .xlabel = "t (s)", .ylabel = "r (deg/s)", .series = r1, .n_series = 2},
-      {.title = title[3], .xlabel = "t (s)", .ylabel = "a_y (g)", .series = a1, .n_series = 2}};
+      {.title = title[0], .xlabel = "t (s)", .ylabel = "r (deg/s)", .series = sr[0], .n_series = 3},
+      {.title = title[1], .xlabel = "t (s)", .ylabel = "a_y (g)", .series = sa[0], .n_series = 3},
+      {.title = title[2], .xlabel = "t (s)", .ylabel = "r (deg/s)", .series = sr[1], .n_series = 3},
+      {.title = title[3], .xlabel = "t (s)", .ylabel = "a_y (g)", .series = sa[1], .n_series = 3}};
   snprintf(path, sizeof path, "%s/sine_validation.png", dir);
   return ko_plot_write_png(path, p, 4, 2, 2, ctx);
 }
 
+/* A finding on peak lateral accelerations is decided only when the gap
+ * exceeds this much (g): below it the configurations are indistinguishable
+ * at the simulation's resolution. */
+static const double finding_margin_g = 0.005;
+
+typedef enum { KO_FINDING_NO = 0, KO_FINDING_YES = 1, KO_FINDING_TIE = 2 } finding;
+
 typedef struct findings {
-  int lift_only_stiff;  /* 1: only configs 1 and 2 lift the inner rear */
-  int stiff_higher_ay;  /* 2: configs 1 and 2 reach the higher peak a_y */
-  int lowest_is_3;      /* 3: the lowest peak a_y is config 3's */
+  finding lift_only_stiff; /* 1: only configs 1 and 2 lift the inner rear */
+  finding stiff_higher_ay; /* 2: configs 1 and 2 reach the higher peak a_y */
+  finding lowest_is_3;     /* 3: the lowest peak a_y is config 3's */
 } findings;
 
 static findings check_findings(const ko_compare_row r[4]) {
   findings f;
   int lift[4];
-  for (int i = 0; i < 4; i++) lift[i] = r[i].met.inner_rear_lift_time_s > 0;
-  f.lift_only_stiff = lift[0] && lift[1] && !lift[2] && !lift[3];
-  double soft_max = fmax(r[2].met.peak_lateral_accel_g, r[3].met.peak_lateral_accel_g);
-  f.stiff_higher_ay = fmin(r[0].met.peak_lateral_accel_g, r[1].met.peak_lateral_accel_g) > soft_max;
-  int lowest = 0;
-  for (int i = 1; i < 4; i++)
-    if (r[i].met.peak_lateral_accel_g < r[lowest].met.peak_lateral_accel_g) lowest = i;
-  f.lowest_is_3 = lowest == 2;
+  double ay[4];
+  for (int i = 0; i < 4; i++) {
+    lift[i] = r[i].met.inner_rear_lift_time_s > 0;
+    ay[i] = r[i].met.peak_lateral_accel_g;
+  }
+  f.lift_only_stiff = lift[0] && lift[1] && !lift[2] && !lift[3] ? KO_FINDING_YES : KO_FINDING_NO;
+  double gap = fmin(ay[0], ay[1]) - fmax(ay[2], ay[3]);
+  f.stiff_higher_ay = fabs(gap) <= finding_margin_g ? KO_FINDING_TIE
+                      : gap > 0                     ? KO_FINDING_YES
+                                                    : KO_FINDING_NO;
+  double others = fmin(fmin(ay[0], ay[1]), ay[3]);
+  double d3 = others - ay[2];
+  f.lowest_is_3 = fabs(d3) <= finding_margin_g ? KO_FINDING_TIE
+                  : d3 > 0                     ? KO_FINDING_YES
+                                               : KO_FINDING_NO;
   return f;
 }
 
-static const char *yes(int v) { return v ? "reproduced" : "not reproduced"; }
+static const char *yes(finding v) {
+  return v == KO_FINDING_YES  ? "reproduced"
+         : v == KO_FINDING_NO ? "not reproduced"
+                              : "not decided (peak a_y within 0.005 g)";
+}
+
+static const char *finding_token(finding v) {
+  return v == KO_FINDING_YES ? "reproduced" : v == KO_FINDING_NO ? "not_reproduced" : "tie";
+}
 
 static int write_report(const char *dir, const bench_side b[2], const modes_summary *ms,
                         const sine_cmp s[2], const ko_compare_row rows[4], const findings *fd) {
@@ -229,17 +280,22 @@ static int write_report(const char *dir, const bench_side b[2], const modes_summ
           ms->n_to_350);
   fprintf(md,
           "## Handling-model validation (paper Fig. 17)\n\n"
-          "Sine steer at 15 m/s, period 1 s; kartopt's full model (Magic Formula tires, "
-          "elastic load transfer, rear axle without differential) beside the linear bicycle "
-          "model's exact response with the same tires linearised at the static loads.\n\n"
+          "Sine steer at 15 m/s, period 1 s, starting at rest in yaw. Three models: "
+          "kartopt's full model (Magic Formula tires, elastic load transfer, rear axle "
+          "without differential, so the rear tires also make longitudinal slip); kartopt in "
+          "paper mode (rear tires lateral only, like the paper's model); and the linear "
+          "bicycle model's exact response with the same tires linearised at the static loads "
+          "(the independent reference).\n\n"
           "![sine validation](sine_validation.png)\n\n"
-          "| steering-wheel amplitude (deg) | road-wheel (deg) | peak r kartopt / bicycle "
-          "(deg/s) | peak a_y kartopt / bicycle (g) | rms difference r (deg/s) | rms "
-          "difference a_y (g) |\n|---|---|---|---|---|---|\n");
+          "| steering wheel (deg) | road wheel (deg) | peak r: full / paper mode / bicycle "
+          "(deg/s) | peak a_y: full / paper mode / bicycle (g) | rms r - bicycle: full / paper "
+          "mode (deg/s) | rms a_y - bicycle: full / paper mode (g) |\n|---|---|---|---|---|---|\n");
   for (int i = 0; i < 2; i++)
-    fprintf(md, "| %.2f | %.2f | %.2f / %.2f | %.3f / %.3f | %.3f | %.4f |\n", s[i].amp_sw_deg,
-            s[i].amp_wheel_deg, s[i].peak_r_ko, s[i].peak_r_bm, s[i].peak_ay_ko,
-            s[i].peak_ay_bm, s[i].rms_r, s[i].rms_ay);
+    fprintf(md, "| %.2f | %.2f | %.2f / %.2f / %.2f | %.3f / %.3f / %.3f | %.3f / %.3f | "
+                "%.4f / %.4f |\n",
+            s[i].amp_sw_deg, s[i].amp_wheel_deg, s[i].peak_r[0], s[i].peak_r[1], s[i].peak_r[2],
+            s[i].peak_ay[0], s[i].peak_ay[1], s[i].peak_ay[2], s[i].rms_r[0], s[i].rms_r[1],
+            s[i].rms_ay[0], s[i].rms_ay[1]);
   fprintf(md, "\n## Parametric study (paper Figs. 18-20)\n\n"
               "The four configurations on `objectives/maneuvers/paper-corner.yaml`: "
               "table in [compare.md](compare.md).\n\n"
@@ -277,12 +333,17 @@ static json_t *summary_json(const bench_side b[2], const modes_summary *ms, cons
     json_t *y = json_object();
     json_object_set_new(y, "amplitude_steering_wheel_deg", json_real(s[i].amp_sw_deg));
     json_object_set_new(y, "amplitude_wheel_deg", json_real(s[i].amp_wheel_deg));
-    json_object_set_new(y, "peak_yaw_rate_deg_per_s", json_real(s[i].peak_r_ko));
-    json_object_set_new(y, "bicycle_peak_yaw_rate_deg_per_s", json_real(s[i].peak_r_bm));
-    json_object_set_new(y, "peak_lateral_accel_g", json_real(s[i].peak_ay_ko));
-    json_object_set_new(y, "bicycle_peak_lateral_accel_g", json_real(s[i].peak_ay_bm));
-    json_object_set_new(y, "rms_yaw_rate_difference_deg_per_s", json_real(s[i].rms_r));
-    json_object_set_new(y, "rms_lateral_accel_difference_g", json_real(s[i].rms_ay));
+    static const char *const model[3] = {"full", "paper_mode", "bicycle"};
+    for (int k = 0; k < 3; k++) {
+      json_t *z = json_object();
+      json_object_set_new(z, "peak_yaw_rate_deg_per_s", json_real(s[i].peak_r[k]));
+      json_object_set_new(z, "peak_lateral_accel_g", json_real(s[i].peak_ay[k]));
+      if (k < 2) {
+        json_object_set_new(z, "rms_yaw_rate_vs_bicycle_deg_per_s", json_real(s[i].rms_r[k]));
+        json_object_set_new(z, "rms_lateral_accel_vs_bicycle_g", json_real(s[i].rms_ay[k]));
+      }
+      json_object_set_new(y, model[k], z);
+    }
     json_array_append_new(sj, y);
   }
   json_object_set_new(o, "bench", bj);
@@ -295,9 +356,10 @@ static json_t *summary_json(const bench_side b[2], const modes_summary *ms, cons
   json_object_set_new(o, "sine_validation", sj);
   json_object_set_new(o, "parametric", table);
   json_t *f = json_object();
-  json_object_set_new(f, "only_stiff_configs_lift", json_boolean(fd->lift_only_stiff));
-  json_object_set_new(f, "stiff_configs_higher_peak_ay", json_boolean(fd->stiff_higher_ay));
-  json_object_set_new(f, "lowest_peak_ay_is_config3", json_boolean(fd->lowest_is_3));
+  json_object_set_new(f, "only_stiff_configs_lift", json_string(finding_token(fd->lift_only_stiff)));
+  json_object_set_new(f, "stiff_configs_higher_peak_ay",
+                      json_string(finding_token(fd->stiff_higher_ay)));
+  json_object_set_new(f, "lowest_peak_ay_is_config3", json_string(finding_token(fd->lowest_is_3)));
   json_object_set_new(o, "findings", f);
   return o;
 }
