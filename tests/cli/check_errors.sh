@@ -47,6 +47,9 @@ expect bad-not-yaml.yaml 3 8 '' "not valid YAML"
 expect bad-override-group.yaml 5 5 'overrides.groups.rear_bar2' "unknown group 'rear_bar2'"
 expect bad-not-optional.yaml 5 21 'overrides.groups.main.present' "not optional"
 expect bad-disconnected.yaml 13 6 'tubes[1]' "not connected"
+expect bad-bend-radius.yaml 11 6 'tubes[0]' "bend radius too large"
+expect bad-link-dofs.yaml 4 65 'links[0].dofs[1]' "outside 1..6"
+expect bad-unknown-material.yaml 4 40 'groups.main.material' "material 'titanium' is not defined"
 
 # a file that does not exist: exit 2 naming it
 err=$("$kartopt" check "$dir/no-such-frame.yaml" 2>&1 >/dev/null); rc=$?

@@ -178,6 +178,31 @@ int main(void) {
   ko_frame_destroy(&soft);
   ko_frame_destroy(&f);
 
+  /* An extending file with definitions: appended tubes and masses, a group
+   * and a case replaced as a whole, a new case. */
+  ko_frame *plus = NULL;
+  KO_CHECK_OK(ko_io_read_frame(ko_test_path("tests/data/frames/small-plus.yaml", path,
+                                            sizeof path), &plus, &ctx), &ctx);
+  if (plus) {
+    KO_CHECK(!strcmp(plus->name, "small")); /* the base's name is kept */
+    KO_CHECK(plus->n_members == 11 && member(plus, "nose_r") != NULL);
+    /* the nose legs: 424.264 mm each at 100 mm elements, 5 elements and 4
+     * interior nodes each, plus the nose node */
+    KO_CHECK(plus->n_elements == 65 + 10);
+    KO_CHECK(plus->n_nodes == 66 + 9);
+    int gp = ko_frame_find_group(plus, "plate");
+    KO_CHECK_CLOSE(plus->groups[gp].section.b_m, 0.05, 1e-15, 0);
+    KO_CHECK_CLOSE(plus->groups[gp].section.h_m, 0.006, 1e-15, 0);
+    KO_CHECK(plus->n_masses == 3 && !strcmp(plus->masses[2].name, "ballast"));
+    KO_CHECK(plus->n_cases == 2);
+    const ko_load_case *tw = ko_frame_find_case(plus, "twist");
+    KO_CHECK(tw && tw->n_supports == 1 && tw->loads[0].f[2] == -50 && tw->torsion_node < 0 &&
+             !tw->bare);
+    const ko_load_case *pu = ko_frame_find_case(plus, "push");
+    KO_CHECK(pu && pu->loads[0].node == ko_frame_find_point(plus, "nose"));
+  }
+  ko_frame_destroy(&plus);
+
   /* Allocation failure at every allocation of reading the extending file:
    * always KO_ERR_NOMEM, never a frame, nothing leaked (ASan build). */
   ko_test_path("tests/data/frames/small-soft.yaml", path, sizeof path);
