@@ -255,6 +255,40 @@ static json_t *front_json(const ko_pareto_front *F, const ko_problem *p, const e
   return o;
 }
 
+/* How an objective is shown on a plot axis: lengths in mm, and an offset
+ * when the values differ only in the last digits (PLplot's tick labels
+ * would all read the same). */
+typedef struct axis_map {
+  double scale, offset;
+  char unit[32];
+} axis_map;
+
+static axis_map axis_for(const ko_pareto_front *F, int j, const export_info *ex) {
+  axis_map a = {1, 0, ""};
+  const char *n = F->objective_names[j];
+  snprintf(a.unit, sizeof a.unit, "%s", metric_unit(n));
+  if (ends_with(n, "_m")) {
+    a.scale = 1e3;
+    snprintf(a.unit, sizeof a.unit, "mm");
+  }
+  double lo = INFINITY, hi = -INFINITY;
+  for (size_t i = 0; i < F->n; i++) {
+    lo = fmin(lo, F->designs[i].f[j] * a.scale);
+    hi = fmax(hi, F->designs[i].f[j] * a.scale);
+  }
+  if (ex->have_start) {
+    lo = fmin(lo, ex->start_f[j] * a.scale);
+    hi = fmax(hi, ex->start_f[j] * a.scale);
+  }
+  double mid = 0.5 * (lo + hi);
+  if (F->n && hi - lo < 1e-3 * fabs(mid)) {
+    /* a round offset with the digits the range does not resolve */
+    double step = pow(10, floor(log10(fabs(mid))) - 2);
+    a.offset = floor(mid / step) * step;
+  }
+  return a;
+}
+
 static ko_status write_plot(const char *path, const ko_pareto_front *F, const export_info *ex,
                             ko_ctx *ctx) {
   int pairs[3][2] = {{0, 1}, {0, 2}, {1, 2}};
@@ -267,10 +301,11 @@ static ko_status write_plot(const char *path, const ko_pareto_front *F, const ex
   char titles[3][200], xl[3][96], yl[3][96];
   for (int k = 0; k < np; k++) {
     int a = pairs[k][0], b = pairs[k][1];
+    axis_map ma = axis_for(F, a, ex), mb = axis_for(F, b, ex);
     double *x = buf + (size_t)k * 2 * (F->n + 1), *y = x + F->n + 1;
     for (size_t i = 0; i < F->n; i++) {
-      x[i] = F->designs[i].f[a];
-      y[i] = F->designs[i].f[b];
+      x[i] = F->designs[i].f[a] * ma.scale - ma.offset;
+      y[i] = F->designs[i].f[b] * mb.scale - mb.offset;
     }
     /* a 3-objective front projected on a pair is not a staircase: points */
     series[k][0] = (ko_plot_series){"non-dominated designs", x, y, F->n,
@@ -280,17 +315,20 @@ static ko_status write_plot(const char *path, const ko_pareto_front *F, const ex
       notes[k][nn++] = (ko_plot_note){x[ex->knee], y[ex->knee], "knee"};
     }
     if (ex->have_start) {
-      x[F->n] = ex->start_f[a];
-      y[F->n] = ex->start_f[b];
+      x[F->n] = ex->start_f[a] * ma.scale - ma.offset;
+      y[F->n] = ex->start_f[b] * mb.scale - mb.offset;
       series[k][ns++] = (ko_plot_series){"original design", x + F->n, y + F->n, 1, KO_PLOT_POINTS};
       notes[k][nn++] = (ko_plot_note){x[F->n], y[F->n], "original"};
     }
     snprintf(titles[k], sizeof titles[k], "Pareto front: %zu designs, normalised HV %.4f", F->n,
              F->hypervolume);
-    snprintf(xl[k], sizeof xl[k], "%s (%s, %s)", F->objective_names[a],
-             metric_unit(F->objective_names[a]), F->senses[a] > 0 ? "min" : "max");
-    snprintf(yl[k], sizeof yl[k], "%s (%s, %s)", F->objective_names[b],
-             metric_unit(F->objective_names[b]), F->senses[b] > 0 ? "min" : "max");
+    char oa[40] = "", ob[40] = "";
+    if (ma.offset != 0) snprintf(oa, sizeof oa, " - %.10g", ma.offset);
+    if (mb.offset != 0) snprintf(ob, sizeof ob, " - %.10g", mb.offset);
+    snprintf(xl[k], sizeof xl[k], "%s%s (%s, %s)", F->objective_names[a], oa, ma.unit,
+             F->senses[a] > 0 ? "min" : "max");
+    snprintf(yl[k], sizeof yl[k], "%s%s (%s, %s)", F->objective_names[b], ob, mb.unit,
+             F->senses[b] > 0 ? "min" : "max");
     memset(&panels[k], 0, sizeof panels[k]);
     panels[k].title = titles[k];
     panels[k].xlabel = xl[k];

@@ -518,7 +518,11 @@ ko_status ko_pareto_sweep_run(const ko_problem *p, const ko_pareto_sweep_options
 
   /* phase 1: anchors (every rank runs them: they are deterministic, the
    * copies are identical and the merge keeps one) */
-  S.total = rank == 0 && opt->subproblem < 0 ? S.n_tasks : 2 * (size_t)m;
+  S.total = 2 * (size_t)m;
+  for (size_t k = 2 * (size_t)m; k < S.n_tasks; k++)
+    if (opt->subproblem >= 0 ? (long)k == opt->subproblem
+                             : ko_parallel_owner(k - 2 * (size_t)m, size) == rank)
+      S.total++;
   for (int j = 0; j < m; j++) {
     S.tasks[j].primary = j;
     S.list[j] = (size_t)j;
@@ -619,7 +623,10 @@ ko_status ko_pareto_sweep_run(const ko_problem *p, const ko_pareto_sweep_options
       T->con_obj[j - 1] = j;
       T->scale[j - 1] = b > a ? b - a : 1;
     }
-    if (degenerate) continue; /* objectives do not conflict: the anchors are the front */
+    if (degenerate) { /* objectives do not conflict: the anchors are the front */
+      S.total--;
+      continue;
+    }
     T->x0 = ko_calloc(ctx, p->n_vars ? p->n_vars : 1, sizeof(double));
     if (!T->x0) {
       s = ctx->status;
