@@ -456,6 +456,8 @@ ko_status ko_fem_create(const ko_frame *f, const ko_fem_options *opt, ko_fem **o
   fem->cm_started = 1;
   fem->cm.print = 0; /* library code never prints */
   fem->cm.error_handler = NULL;
+  if (o.factor == KO_FACTOR_SIMPLICIAL) fem->cm.supernodal = CHOLMOD_SIMPLICIAL;
+  if (o.factor == KO_FACTOR_SUPERNODAL) fem->cm.supernodal = CHOLMOD_SUPERNODAL;
   fem->K = cholmod_allocate_sparse(fem->n_free, fem->n_free, nnz, 1, 1, 1, CHOLMOD_REAL, &fem->cm);
   if (!fem->K) { st = ko_fail(ctx, KO_ERR_NOMEM, "CHOLMOD could not allocate K"); goto fail; }
   {

@@ -283,7 +283,9 @@ typedef struct ko_fem_options {
   int mass;   /* also assemble the mass matrix */
   int lumped; /* lumped instead of consistent element mass */
   int bare;   /* leave out lumped masses with bare == 0 */
+  int factor; /* KO_FACTOR_AUTO (0, CHOLMOD's choice), _SIMPLICIAL or _SUPERNODAL */
 } ko_fem_options;
+enum { KO_FACTOR_AUTO = 0, KO_FACTOR_SIMPLICIAL = 1, KO_FACTOR_SUPERNODAL = 2 };
 
 /* Numbers the DOFs and builds the sparsity pattern and the CHOLMOD symbolic
  * analysis once for this frame topology and support set.  The frame must

@@ -118,6 +118,20 @@ static void test_portal(void) {
   KO_CHECK_OK(ko_fem_solve(fem, f1, u1, &ctx), &ctx);
   KO_CHECK_OK(ko_fem_solve(fem, f2, u2, &ctx), &ctx);
   KO_CHECK_CLOSE(u1[6 * top[3] + 5], u2[6 * top[1] + 1], 1e-10, 0);
+  /* supernodal factorisation gives the same displacements */
+  ko_fem *fs = NULL;
+  ko_fem_options os = o;
+  os.factor = KO_FACTOR_SUPERNODAL;
+  double *u3 = calloc(nf, sizeof(double));
+  KO_CHECK_OK(ko_fem_create(f, &os, &fs, &ctx), &ctx);
+  KO_CHECK_OK(ko_fem_assemble(fs, f, &ctx), &ctx);
+  KO_CHECK_OK(ko_fem_factor(fs, &ctx), &ctx);
+  KO_CHECK_OK(ko_fem_solve(fs, f1, u3, &ctx), &ctx);
+  double umax = 0;
+  for (size_t i = 0; i < nf; i++) umax = fmax(umax, fabs(u1[i]));
+  for (size_t i = 0; i < nf; i++) KO_CHECK_CLOSE(u3[i], u1[i], 1e-9, 1e-12 * umax);
+  ko_fem_destroy(&fs);
+  free(u3);
   free(f1); free(f2); free(u1); free(u2);
   ko_fem_destroy(&fem);
   ko_frame_destroy(&f);
@@ -334,6 +348,18 @@ static void test_mechanism(void) {
       ko_case_add_support(lc, a, KO_DOF_ALL & ~KO_DOF_RX, &ctx);
     }
     ko_case_add_load(lc, b, (double[6]){0, 0, 10, 0, 0, 0}, &ctx);
+    /* the same verdict with either CHOLMOD factorisation */
+    for (int method = KO_FACTOR_SIMPLICIAL; method <= KO_FACTOR_SUPERNODAL; method++) {
+      ko_fem_options fo = {.supports = lc->supports, .n_supports = lc->n_supports, .factor = method};
+      ko_fem *fm = NULL;
+      ko_ctx cm;
+      ko_ctx_init(&cm);
+      KO_CHECK_OK(ko_fem_create(f, &fo, &fm, &cm), &cm);
+      KO_CHECK_OK(ko_fem_assemble(fm, f, &cm), &cm);
+      KO_CHECK(ko_fem_factor(fm, &cm) == KO_ERR_MECHANISM);
+      KO_CHECK(strstr(cm.message, ", DOF r") != NULL);
+      ko_fem_destroy(&fm);
+    }
     ko_static_result *r = NULL;
     ko_ctx c2;
     ko_ctx_init(&c2);
