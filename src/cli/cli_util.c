@@ -93,8 +93,15 @@ ko_status ko_cli_load_frame_opts(const char *path, const struct ko_io_frame_opti
   *out = NULL;
   if (has_suffix(path, ".bdf") || has_suffix(path, ".dat")) {
     /* Nastran bulk data (src/io/bdf_read.c); it has its own mesh, so the
-     * element-length option does not apply. */
-    return ko_io_read_bdf(path, out, ctx);
+     * element-length option does not apply.  Cards not modelled and the
+     * approximations made are shown, one line each, on stderr. */
+    ko_bdf_report rep;
+    ko_status st = ko_io_read_bdf_ex(path, out, &rep, ctx);
+    if (!st && rep.n_unsupported)
+      fprintf(stderr, "kartopt: warning: %s: %zu cards not modelled: %s\n", path,
+              rep.n_unsupported, rep.unsupported);
+    if (!st && rep.n_notes) fprintf(stderr, "kartopt: note: %s: %s\n", path, rep.notes);
+    return st;
   }
   return ko_io_read_frame_opts(path, opt, out, ctx);
 }
