@@ -7,6 +7,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "io/io.h"
@@ -94,6 +95,7 @@ int main(int argc, char **argv) {
       ko_pareto_sweep_result res;
       ko_ctx_init(&ctx);
       double t0 = ko_seconds();
+      clock_t c0 = clock();
       if (ko_pareto_sweep_run(p, &o, &res, &ctx)) {
         char b[2048];
         ko_ctx_format(&ctx, b, sizeof b);
@@ -102,13 +104,21 @@ int main(int argc, char **argv) {
         break;
       }
       t[k][r] = ko_seconds() - t0;
+      double cpu = (double)(clock() - c0) / CLOCKS_PER_SEC;
+      double load[1] = {0};
+      FILE *la = fopen("/proc/loadavg", "r");
+      if (la) {
+        if (fscanf(la, "%lf", &load[0]) != 1) load[0] = 0;
+        fclose(la);
+      }
       front[k] = res.front_size;
       hv[k] = res.hypervolume;
       ko_pareto_front *F = NULL;
       if (ko_pareto_front_load(db, NULL, 0, p->constraint_tol, &F, &ctx) == KO_OK)
         evals = F->n_evals;
       ko_pareto_front_destroy(&F);
-      printf("  run %ld, %d thread(s): %.3f s\n", r + 1, k + 1, t[k][r]);
+      printf("  run %ld, %d thread(s): %.3f s wall, %.3f s CPU, load average %.1f\n", r + 1,
+             k + 1, t[k][r], cpu, load[0]);
       fflush(stdout);
     }
   if (ok) {
