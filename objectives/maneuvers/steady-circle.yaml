@@ -3,7 +3,7 @@
 # holding the circle.  The understeer gradient is the slope of the mean
 # front road-wheel angle against the lateral acceleration between ay_low and
 # ay_high; the maximum lateral acceleration is the largest reached while
-# the CG stays within max_offset of the circle.
+# the CG stays within max_offset of the circle and the kart does not spin.
 name: steady-circle
 kind: circle
 radius_m: 15
@@ -14,7 +14,9 @@ speed:
 understeer_fit:
   ay_low_g: 0.1
   ay_high_g: 0.4
+  from_s: 3       # after the start transient (the kart starts straight, on the tangent)
 max_offset_m: 2
+max_sideslip_deg: 20    # a larger body slip angle is a spin: the run ends
 driver:
   preview_time_s: 0.25
   preview_min_m: 2

@@ -238,7 +238,7 @@ static ko_status read_circle(const ko_ynode *root, ko_maneuver *m, ko_ctx *ctx) 
       return st;
   }
   if (ko_yaml_get(root, "understeer_fit", &n)) {
-    static const char *const fk[] = {"ay_low_g", "ay_high_g", NULL};
+    static const char *const fk[] = {"ay_low_g", "ay_high_g", "from_s", NULL};
     if ((st = ko_yaml_expect_map(&n, fk, ctx))) return st;
     if ((st = ko_yaml_opt_number(&n, "ay_low_g", KO_G_M_PER_S2, KO_Y_NONNEG,
                                  &m->fit_ay_lo_m_per_s2, ctx)))
@@ -246,11 +246,15 @@ static ko_status read_circle(const ko_ynode *root, ko_maneuver *m, ko_ctx *ctx) 
     if ((st = ko_yaml_opt_number(&n, "ay_high_g", KO_G_M_PER_S2, KO_Y_POSITIVE,
                                  &m->fit_ay_hi_m_per_s2, ctx)))
       return st;
+    if ((st = ko_yaml_opt_number(&n, "from_s", 1, KO_Y_NONNEG, &m->fit_from_s, ctx))) return st;
     if (!(m->fit_ay_hi_m_per_s2 > m->fit_ay_lo_m_per_s2))
       return ko_yaml_fail(ctx, &n, "understeer fit range needs ay_high_g > ay_low_g");
   }
   if ((st = ko_yaml_opt_number(root, "max_offset_m", 1, KO_Y_POSITIVE, &m->circle_max_offset_m,
                                ctx)))
+    return st;
+  if ((st = ko_yaml_opt_number(root, "max_sideslip_deg", KO_DEG, KO_Y_POSITIVE,
+                               &m->max_sideslip_rad, ctx)))
     return st;
   return read_driver(root, m, ctx);
 }
@@ -306,7 +310,7 @@ ko_status ko_io_read_maneuver(const char *path, ko_maneuver *out, ko_ctx *ctx) {
                                           {"search", "corner"},     {"gates", "corner"},
                                           {"edge_margin_m", "corner"}, {"radius_m", "circle"},
                                           {"understeer_fit", "circle"}, {"max_offset_m", "circle"},
-                                          {"time_limit_s", "corner"}, {"max_sideslip_deg", "corner"}, {"driver", "corner circle"},
+                                          {"time_limit_s", "corner"}, {"max_sideslip_deg", "corner circle"}, {"driver", "corner circle"},
                                           {"speed", "corner circle"}, {"speed_m_per_s", "sine"}};
     for (size_t i = 0; i < sizeof only / sizeof only[0]; i++)
       if (ko_yaml_get(&root, only[i][0], &c) && !strstr(only[i][1], kinds[kind])) {

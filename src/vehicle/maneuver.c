@@ -37,6 +37,7 @@ void ko_maneuver_default(ko_maneuver *m, ko_maneuver_kind kind) {
   m->speed_end_m_per_s = 20.0;
   m->fit_ay_lo_m_per_s2 = 1.0;
   m->fit_ay_hi_m_per_s2 = 4.0;
+  m->fit_from_s = 3.0;
   m->circle_max_offset_m = 2.0;
   if (kind == KO_MANEUVER_CORNER) m->duration_s = 30.0;
   if (kind == KO_MANEUVER_CIRCLE) {

@@ -118,9 +118,10 @@ void ko_met_sample(ko_metrics *met, ko_met_acc *acc, const ko_maneuver *m, int p
   }
   if (m->kind == KO_MANEUVER_CIRCLE) {
     double ay = fabs(ev->ay);
-    if (fabs(tp->offset_m) <= m->circle_max_offset_m && ayg > met->max_lateral_accel_g)
+    if (fabs(tp->offset_m) <= m->circle_max_offset_m && met->max_sideslip_rad <= m->max_sideslip_rad &&
+        ayg > met->max_lateral_accel_g)
       met->max_lateral_accel_g = ayg;
-    if (ay >= m->fit_ay_lo_m_per_s2 && ay <= m->fit_ay_hi_m_per_s2) {
+    if (t >= m->fit_from_s && ay >= m->fit_ay_lo_m_per_s2 && ay <= m->fit_ay_hi_m_per_s2) {
       double d = 0.5 * (ev->wheel_rad[0] + ev->wheel_rad[1]) - tp->kinematic_steer_rad;
       acc->sx += ay;
       acc->sy += d;

@@ -217,7 +217,9 @@ static ko_status run_once(ko_sim *s, const ko_maneuver *m, double vc, int stop_o
       }
       prev_station = tp.station_m;
     }
-    if (m->kind == KO_MANEUVER_CIRCLE && fabs(tp.offset_m) > m->circle_max_offset_m) break;
+    if (m->kind == KO_MANEUVER_CIRCLE && (fabs(tp.offset_m) > m->circle_max_offset_m ||
+                                          met->max_sideslip_rad > m->max_sideslip_rad))
+      break; /* off the circle, or spinning: the limit is behind */
     if (n >= N) break;
     if (opt.integrator == KO_INTEGRATOR_EULER) {
       for (int i = 0; i < KO_NSTATE; i++) x[i] += dt * k1[i];

@@ -259,7 +259,9 @@ typedef struct ko_maneuver {
   /* circle: radius path.radius_m, target speed speed0 + ramp t up to speed_end */
   double ramp_m_per_s3, speed_end_m_per_s;
   double fit_ay_lo_m_per_s2, fit_ay_hi_m_per_s2; /* understeer fit range */
+  double fit_from_s;                    /* fit samples after this (start transient) */
   double circle_max_offset_m;           /* the kart has left the circle */
+  /* circle and corner: max_sideslip_rad above ends the run (a spin) */
 } ko_maneuver;
 /* Defaults of every field for kind (the reader starts from these). */
 void ko_maneuver_default(ko_maneuver *m, ko_maneuver_kind kind);

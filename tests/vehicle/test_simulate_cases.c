@@ -208,7 +208,8 @@ static void test_circle_linear(void) {
   for (size_t i = 0; i < hist.n_rows; i++) {
     const double *row = hist.data + i * KO_H_NCOLS;
     double ay = fabs(row[KO_H_AY]), ax = row[KO_H_AX];
-    if (ay < m.fit_ay_lo_m_per_s2 || ay > m.fit_ay_hi_m_per_s2) continue;
+    if (row[KO_H_T] < m.fit_from_s || ay < m.fit_ay_lo_m_per_s2 || ay > m.fit_ay_hi_m_per_s2)
+      continue;
     double Wf = mass * (g * b - ax * h) / L, Wr = mass * (g * a + ax * h) / L;
     double y = (mass * (b / L) / (cf * Wf) - mass * (a / L) / (cr * Wr)) * ay;
     sx += ay; sy += y; sxx += ay * ay; sxy += ay * y; n++;
