@@ -131,9 +131,13 @@ int ko_cmd_modes(int argc, char **argv) {
     for (size_t k = m->n_rigid; k < m->n; k++)
       printf("  %4zu %10.2f  %-9s %8.3f %+9.3f\n", k - m->n_rigid + 1, m->f_Hz[k],
              ko_mode_type_name(m->type[k]), m->z_share[k], m->symmetry[k]);
-    printf("  first bending %.1f Hz, first twisting %.1f Hz, second twisting %.1f Hz "
-           "(paper: 41.8, 46.5, 102.2)\n",
-           first_bend, twist[0], twist[1]);
+    char b[3][32];
+    const double v[3] = {first_bend, twist[0], twist[1]};
+    for (int k = 0; k < 3; k++)
+      snprintf(b[k], sizeof b[k], isnan(v[k]) ? "none found" : "%.1f Hz", v[k]);
+    printf("  first bending %s, first twisting %s, second twisting %s "
+           "(paper: 41.8, 46.5, 102.2 Hz)\n",
+           b[0], b[1], b[2]);
     if (vtk) printf("  mode shapes written to %s\n", vtk);
   }
   ko_modes_destroy(&m);
