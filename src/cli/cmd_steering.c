@@ -76,8 +76,8 @@ int ko_cmd_steering(int argc, char **argv) {
     ko_steering_hub_heights(&v.steering, w, dz);
     double *r = row[k + half];
     r[0] = sw / KO_DEG;
-    r[1] = w[0] / KO_DEG;
-    r[2] = w[1] / KO_DEG;
+    r[1] = w[0] / KO_DEG + 0.0;
+    r[2] = w[1] / KO_DEG + 0.0;
     r[3] = ko_steering_ackermann_percent(&v.steering, L, w);
     r[4] = dz[0] / KO_MM + 0.0; /* no -0 */
     r[5] = dz[1] / KO_MM + 0.0;
@@ -100,7 +100,8 @@ int ko_cmd_steering(int argc, char **argv) {
                            "ackermann_percent", "dz_fl_mm", "dz_fr_mm"};
     for (int c = 0; c < 6; c++) {
       json_t *a = json_array();
-      for (size_t i = 0; i < n; i++) json_array_append_new(a, json_real(row[i][c]));
+      for (size_t i = 0; i < n; i++) /* no Ackermann figure at straight ahead */
+        json_array_append_new(a, c == 3 && row[i][0] == 0 ? json_null() : json_real(row[i][c]));
       json_object_set_new(o, keys[c], a);
     }
     json_object_set_new(o, "file", json_string(path));
@@ -119,9 +120,12 @@ int ko_cmd_steering(int argc, char **argv) {
            "jacking %.4f m/rad\n\n", ratio, jack);
     printf("%10s %10s %10s %10s %10s %10s\n", "wheel_deg", "left_deg", "right_deg",
            "ackermann%", "dz_FL_mm", "dz_FR_mm");
-    for (size_t i = 0; i < n; i++)
-      printf("%10.2f %10.3f %10.3f %10.1f %10.2f %10.2f\n", row[i][0], row[i][1], row[i][2],
-             row[i][3], row[i][4], row[i][5]);
+    for (size_t i = 0; i < n; i++) {
+      char ack[16] = "         -";
+      if (row[i][0] != 0) snprintf(ack, sizeof ack, "%10.1f", row[i][3]);
+      printf("%10.2f %10.3f %10.3f %s %10.2f %10.2f\n", row[i][0], row[i][1], row[i][2], ack,
+             row[i][4], row[i][5]);
+    }
   }
   ko_free(row);
   return rc;
