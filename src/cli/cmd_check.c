@@ -11,9 +11,10 @@
 const char ko_cmd_check_summary[] = "validate a frame file, mesh it, summarise size and mass";
 
 static const char usage[] =
-    "kartopt check FRAME [--json] [--element-scale S]\n"
-    "  FRAME               frame file (.yaml; .bdf later)\n"
+    "kartopt check FRAME [--json] [--points] [--element-scale S]\n"
+    "  FRAME               frame file (.yaml, or Nastran .bdf/.dat)\n"
     "  --json              one JSON object on stdout\n"
+    "  --points            list the named points with their nodes and positions\n"
     "  --element-scale S   multiply the file's element length by S (0.5: 2x finer)";
 
 static const char *const wheel_names[KO_NWHEELS] = {"hub_fl", "hub_fr", "hub_rl", "hub_rr"};
@@ -29,7 +30,7 @@ static json_t *dofs_json(unsigned mask) {
 
 int ko_cmd_check(int argc, char **argv) {
   const char *path = NULL;
-  int as_json = 0;
+  int as_json = 0, list_points = 0;
   ko_io_frame_options opt = {1.0};
   for (int i = 1; i < argc; i++) {
     if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
@@ -37,6 +38,8 @@ int ko_cmd_check(int argc, char **argv) {
       return 0;
     } else if (!strcmp(argv[i], "--json")) {
       as_json = 1;
+    } else if (!strcmp(argv[i], "--points")) {
+      list_points = 1;
     } else if (!strcmp(argv[i], "--element-scale")) {
       if (i + 1 >= argc || ko_cli_parse_double(argv[i + 1], &opt.element_length_scale) ||
           !(opt.element_length_scale > 0))
@@ -119,8 +122,13 @@ int ko_cmd_check(int argc, char **argv) {
     } else {
       json_object_set_new(o, "body_mm", json_null());
     }
-    for (size_t i = 0; i < f->n_points; i++)
-      json_object_set_new(pts, f->points[i].name, json_integer(f->points[i].node));
+    for (size_t i = 0; i < f->n_points; i++) {
+      json_t *jp = json_object(), *jx = json_array();
+      json_object_set_new(jp, "node", json_integer(f->points[i].node));
+      for (int k = 0; k < 3; k++) json_array_append_new(jx, json_real(f->xyz[f->points[i].node][k] / KO_MM));
+      json_object_set_new(jp, "xyz_mm", jx);
+      json_object_set_new(pts, f->points[i].name, jp);
+    }
     json_object_set_new(o, "points", pts);
     for (size_t i = 0; i < f->n_links; i++) {
       json_t *jl = json_object();
@@ -176,7 +184,12 @@ int ko_cmd_check(int argc, char **argv) {
     } else {
       printf("  no mass body\n");
     }
-    printf("  %zu named points\n", f->n_points);
+    printf("  %zu named points%s\n", f->n_points, list_points ? ":" : " (--points lists them)");
+    for (size_t i = 0; list_points && i < f->n_points; i++) {
+      const double *x = f->xyz[f->points[i].node];
+      printf("    %-20s node %5d  (%8.1f, %8.1f, %8.1f) mm\n", f->points[i].name, f->points[i].node,
+             x[0] / KO_MM, x[1] / KO_MM, x[2] / KO_MM);
+    }
     for (size_t i = 0; i < f->n_cases; i++) {
       const ko_load_case *c = &f->cases[i];
       printf("  case %s: %zu supports, %zu loads, %zu measured points", c->name, c->n_supports,

@@ -12,6 +12,7 @@ trap 'rm -rf "$tmp"' EXIT
 "$kartopt" check "$src/frames/paper-kart.yaml" > "$tmp/text"
 grep -q "frame paper-kart" "$tmp/text"
 grep -q "case bench-left" "$tmp/text"
+"$kartopt" check --points "$src/frames/paper-kart.yaml" | grep -q "stub_l .*(     0.0,    314.0,     75.0) mm"
 
 for i in 1 2 3 4; do
   "$kartopt" check --json "$src/frames/paper-config$i.yaml" > "$tmp/c$i.json"
@@ -52,6 +53,8 @@ assert names == ['bench-left', 'bench-right'], names
 for case in k['cases']:
     assert case['measure'] == ['sx', 'dx'] and case['lever_arm_mm'] == 314, case
 assert 'stub_l' in k['points'] and 'kingpin_r' in k['points']
+assert k['points']['stub_l']['xyz_mm'] == [0, 314, 75], k['points']['stub_l']
+assert k['points']['hub_rr']['xyz_mm'] == h['hub_rr']
 # the configurations
 assert not c[1]['groups']['rear_bar']['present'] and c[1]['groups']['rear_bar']['mass_kg'] == 0
 close(c[1]['frame_mass_kg'], k['frame_mass_kg'] - g['rear_bar']['mass_kg'], 1e-9, 'config 2 mass')
