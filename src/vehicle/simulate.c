@@ -340,7 +340,7 @@ ko_status ko_sim_run(ko_sim *s, const ko_maneuver *m, ko_metrics *met, ko_histor
     lo = hi;
     at_bracket = 1;
   } else {
-    while (hi - lo > m->speed_tol_m_per_s) {
+    for (int it = 0; it < 60 && hi - lo > m->speed_tol_m_per_s; it++) {
       double mid = 0.5 * (lo + hi);
       st = probe(s, m, mid, &ok, met, ctx);
       runs++;
