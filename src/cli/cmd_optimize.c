@@ -21,6 +21,10 @@ static const char usage[] =
     "kartopt optimize PROBLEM [--db FILE] [--out DIR] [--maxeval N] [--seed N] [--json] "
     "[--quiet]";
 
+/* OpenBLAS (cblas.h); one thread keeps the factorisations bit-reproducible
+ * run to run, which a resumed run's bitwise replay relies on. */
+void openblas_set_num_threads(int num_threads);
+
 static volatile sig_atomic_t stop_flag = 0;
 static void on_signal(int sig) {
   (void)sig;
@@ -223,6 +227,7 @@ int ko_cmd_optimize(int argc, char **argv) {
   }
   if (!problem_path) return ko_cli_usage_error("optimize", usage, "no problem file given");
 
+  openblas_set_num_threads(1);
   ko_ctx ctx;
   ko_ctx_init(&ctx);
   ko_problem *p = NULL;
