@@ -268,6 +268,47 @@ static void test_database(void) {
   }
 }
 
+/* Every offered algorithm through the driver on the sphere (optimum 0 at
+ * (0.3, 0.3) inside [-1, 1]^2), with a tolerance per family: local and
+ * DIRECT converge tightly, the stochastic global ones loosely. */
+static void test_all_algorithms(void) {
+  static const char *const names[] = {"LN_COBYLA", "LN_BOBYQA", "LN_SBPLX", "LN_NELDERMEAD",
+                                      "GN_ISRES", "GN_DIRECT_L", "GN_CRS2_LM", "GN_ESCH",
+                                      "AUGLAG", "G_MLSL_LDS"};
+  for (size_t i = 0; i < sizeof names / sizeof names[0]; i++) {
+    ko_ctx ctx;
+    ko_ctx_init(&ctx);
+    int alg = ko_opt_algorithm_from_name(names[i]);
+    KO_CHECK(alg >= 0);
+    KO_CHECK(!strcmp(ko_opt_algorithm_name(alg), names[i]));
+    double lo[2] = {-1, -1}, hi[2] = {1, 1}, x0[2] = {-0.9, 0.9};
+    ko_problem *p = make_problem("sphere", alg, 3000, 2, lo, hi, x0);
+    p->alg.xtol_rel = 1e-8;
+    if (ko_opt_algorithm_needs_local(alg)) p->alg.local_algorithm = NLOPT_LN_BOBYQA;
+    ko_evaluator *ev = NULL;
+    KO_CHECK_OK(ko_analytic_evaluator_create(p, &ev, &ctx), &ctx);
+    ko_opt_run_options opt = {0};
+    opt.seed = 99;
+    ko_opt_result r;
+    KO_CHECK_OK(ko_opt_run_sub(p, ev, &opt, &r, &ctx), &ctx);
+    double tol = names[i][0] == 'L' || !strcmp(names[i], "GN_DIRECT_L") ||
+                         !strcmp(names[i], "AUGLAG") || !strcmp(names[i], "G_MLSL_LDS")
+                     ? 1e-4
+                     : 3e-2;
+    KO_CHECK(r.best.valid);
+    KO_CHECK_CLOSE(r.best.x[0], 0.3, 0, tol);
+    KO_CHECK_CLOSE(r.best.x[1], 0.3, 0, tol);
+    KO_CHECK(r.best.objective <= 2 * tol * tol);
+    KO_CHECK(r.n_evals <= 3000);
+    ko_opt_result_free(&r);
+    ko_evaluator_destroy(&ev);
+    ko_problem_destroy(&p);
+  }
+  KO_CHECK(ko_opt_algorithm_from_name("LD_MMA") == -1); /* gradient-based: not offered */
+  KO_CHECK(strstr(ko_opt_result_text(NLOPT_XTOL_REACHED), "xtol_rel") != NULL);
+  KO_CHECK(strstr(ko_opt_result_text(NLOPT_MAXEVAL_REACHED), "maxeval") != NULL);
+}
+
 static void test_sha256(void) {
   char h[65];
   ko_sha256_hex("abc", 3, h);
@@ -281,6 +322,7 @@ static void test_sha256(void) {
 
 int main(void) {
   test_sha256();
+  test_all_algorithms();
   test_tutorial(NLOPT_LN_COBYLA, -1, 1e-6);
   test_tutorial(NLOPT_AUGLAG, NLOPT_LN_SBPLX, 1e-3);
   test_tutorial(NLOPT_GN_ISRES, -1, 1e-2);
