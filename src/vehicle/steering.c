@@ -53,7 +53,8 @@ static int close_side(const ko_steering *s, int side, double theta, double *phi)
   /* branch through phi = 0 at theta = 0 */
   double e0 = fabs(remainder(sol[0][0], 2 * KO_PI));
   double e1 = fabs(remainder(sol[0][1], 2 * KO_PI));
-  double p = remainder(e0 <= e1 ? sol[1][0] : sol[1][1], 2 * KO_PI);
+  double p = theta == 0 ? 0.0 /* the assembly as drawn, without round-off */
+                        : remainder(e0 <= e1 ? sol[1][0] : sol[1][1], 2 * KO_PI);
   if (!isfinite(p)) return -1;
   *phi = p;
   return 0;
