@@ -399,6 +399,29 @@ int ko_cmd_optimize(int argc, char **argv) {
   } else {
     json_object_set_new(sum, "best", json_null());
   }
+  /* the start design (sub-problem 0, first evaluation: the variables' start
+   * values, usually the base frame) for comparison */
+  {
+    ko_run_history h;
+    if (ko_rundb_load_history(db, run_id, &h, &ctx)) {
+      json_decref(sum);
+      goto fail;
+    }
+    if (h.n && h.sub[0] == 0 && isfinite(h.objective[0])) {
+      json_object_set_new(sum, "start_objective", json_real(h.objective[0]));
+      json_object_set_new(sum, "start_feasible", json_boolean(h.feasible[0]));
+      if (best) {
+        json_object_set_new(sum, "improvement", json_real(sense * (h.objective[0] - best->objective)));
+        if (!json && !quiet)
+          fprintf(stderr, "[optimize] start design %s %.10g, best %.10g: %s by %.4g (%.3g %%)\n",
+                  ko_objective_name(p->objectives[0].kind), h.objective[0], best->objective,
+                  sense * (h.objective[0] - best->objective) >= 0 ? "better" : "worse",
+                  fabs(h.objective[0] - best->objective),
+                  100 * fabs(h.objective[0] - best->objective) / fmax(fabs(h.objective[0]), 1e-300));
+      }
+    }
+    ko_run_history_free(&h);
+  }
   json_object_set_new(sum, "out_dir", json_string(out_dir));
   snprintf(path, sizeof path, "%s/summary.json", out_dir);
   if (json_dump_file(sum, path, JSON_INDENT(2) | JSON_REAL_PRECISION(17))) {
