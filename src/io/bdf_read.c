@@ -873,7 +873,7 @@ static ko_status build_grids(breader *r, size_t *card_of_node) {
                         cd);
     ps = 0;
     if (!is_blank(r, c, 7)) {
-      unsigned m;
+      unsigned m = 0;
       if ((st = get_dofs(r, c, 7, "PS", &m))) return st;
       ps = (long)m;
     }
@@ -1369,7 +1369,7 @@ static ko_status fill_case(breader *r, ko_load_case *lc, long spc, long load, ch
       for (size_t k = 2; k <= 5; k += 3) {
         if (is_blank(r, c, k)) continue;
         int node;
-        unsigned dofs;
+        unsigned dofs = 0;
         double dval;
         if ((st = get_grid(r, c, k, "G", &node)) || (st = get_dofs(r, c, k + 1, "C", &dofs)) ||
             (st = get_real(r, c, k + 2, "D", 0, 0.0, &dval)))
@@ -1379,7 +1379,7 @@ static ko_status fill_case(breader *r, ko_load_case *lc, long spc, long load, ch
         if ((st = case_add_support(lc, node, dofs, r->ctx))) return st;
       }
     } else if (is_spc1) {
-      unsigned dofs;
+      unsigned dofs = 0;
       int *list = NULL;
       size_t nl = 0;
       if ((st = get_dofs(r, c, 2, "C", &dofs)) || (st = grid_list(r, c, 3, &list, &nl))) return st;
