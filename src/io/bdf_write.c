@@ -11,7 +11,8 @@
  *
  * Reals in fixed fields are written in the form, among plain decimals and
  * Nastran's E-less exponent ("1.2345-5"), that fits the field (8 or 16
- * characters) and reads back closest to the double; free field uses %.17g,
+ * characters) and reads back closest to the double (the shortest of those
+ * equally close); free field uses %.17g,
  * which reads back exactly. */
 #include "io/io.h"
 
@@ -91,7 +92,6 @@ static void format_real(double v, int width, char *out, size_t size) {
         snprintf(best, sizeof best, "%s", buf);
       }
     }
-    if (best_err == 0.0) break;
   }
   snprintf(out, size, "%s", best);
 }
@@ -325,7 +325,7 @@ ko_status ko_io_write_bdf_fmt(const ko_frame *f, const char *case_name, ko_bdf_f
     card_begin(&card, "RBE2");
     card_int(&card, (long)(eid_link + i));
     card_int(&card, l->independent + 1);
-    card_str(&card, cm);
+    card_int(&card, atol(cm)); /* DOF digits, right-justified like a number */
     for (size_t k = 0; k < l->n_dependent; k++) card_int(&card, l->dependent[k] + 1);
     if (l->n_dependent + 3 > CARD_MAX_FIELDS) {
       fclose(out);
@@ -360,7 +360,7 @@ ko_status ko_io_write_bdf_fmt(const ko_frame *f, const char *case_name, ko_bdf_f
       if (!dofs[0]) continue;
       card_begin(&card, "SPC1");
       card_int(&card, (long)i + 1);
-      card_str(&card, dofs);
+      card_int(&card, atol(dofs));
       card_int(&card, c->supports[k].node + 1);
       card_emit(out, &card, fmt, "");
     }
