@@ -208,6 +208,30 @@ int main(void) {
            "%sCBEAM,1,1,1,2,0.,0.,1.\nPBEAML,2,1,,HAT\n+,1.,2.,3.,4.\n", good_head);
   expect_error("bdf_section.bdf", text, KO_ERR_INPUT, 7, "HAT", "PBEAML 2 field 5 (TYPE)");
 
+  /* allocation failure at every allocation of a read: KO_ERR_NOMEM, no frame,
+     nothing leaked (the sanitizer build checks the last part) */
+  {
+    char path[1024];
+    ko_test_path("tests/data/bdf/frame_include.bdf", path, sizeof path);
+    ko_ctx count;
+    ko_ctx_init(&count);
+    ko_frame *ok = NULL;
+    KO_CHECK_OK(ko_io_read_bdf(path, &ok, &count), &count);
+    ko_frame_destroy(&ok);
+    long n_alloc = count.alloc_count, nomem = 0;
+    KO_CHECK(n_alloc > 10);
+    for (long k = 1; k <= n_alloc; k++) {
+      ko_ctx c;
+      ko_ctx_init(&c);
+      c.fail_alloc_after = k;
+      ko_frame *g = NULL;
+      ko_status st = ko_io_read_bdf(path, &g, &c);
+      nomem += st == KO_ERR_NOMEM && g == NULL;
+      ko_frame_destroy(&g);
+    }
+    KO_CHECK(nomem == n_alloc);
+  }
+
   ko_ctx_clear(&ctx);
   ko_frame *f = NULL;
   KO_CHECK(ko_io_read_bdf("no/such/file.bdf", &f, &ctx) == KO_ERR_IO && f == NULL);
