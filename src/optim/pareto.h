@@ -134,6 +134,7 @@ typedef ko_status (*ko_evaluator_factory)(const ko_problem *p, ko_evaluator **ou
  *   "zdt2"  as zdt1 with f2 = g (1 - (f1/g)^2); front HV 1/3 at (1,1)
  *   "dtlz2" n >= 3 vars in [0,1], 3 objectives on the unit sphere octant
  *           when x3.. = 0.5; HV 1 - pi/6 at (1,1,1)
+ * p->delay_s adds an artificial cost per evaluation (kill/resume tests).
  * Returns KO_ERR_INPUT for another function name (*out NULL). */
 ko_status ko_pareto_analytic_evaluator_create(const ko_problem *p, ko_evaluator **out,
                                               ko_ctx *ctx);

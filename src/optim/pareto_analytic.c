@@ -7,12 +7,14 @@
 
 #include <math.h>
 #include <string.h>
+#include <time.h>
 
 typedef enum { P_ZDT1 = 0, P_ZDT2 = 1, P_DTLZ2 = 2 } pkind;
 
 typedef struct mo_problem {
   pkind kind;
   size_t n;
+  double delay_s; /* artificial cost per evaluation (kill/resume tests) */
 } mo_problem;
 
 static const char *const mo_metrics[] = {"f1", "f2", "f3"};
@@ -22,6 +24,12 @@ static ko_status mo_evaluate(void *self, size_t sub, const double *x, ko_eval_ou
   mo_problem *a = self;
   (void)sub;
   (void)ctx;
+  if (a->delay_s > 0) {
+    struct timespec ts;
+    ts.tv_sec = (time_t)a->delay_s;
+    ts.tv_nsec = (long)((a->delay_s - (double)ts.tv_sec) * 1e9);
+    nanosleep(&ts, NULL);
+  }
   double f[3] = {0, 0, 0};
   if (a->kind == P_DTLZ2) {
     double g = 0;
@@ -79,6 +87,7 @@ ko_status ko_pareto_analytic_evaluator_create(const ko_problem *p, ko_evaluator 
   }
   a->kind = kind;
   a->n = p->n_vars;
+  a->delay_s = p->delay_s;
   ev->ops = &mo_ops;
   ev->self = a;
   ev->n_constraints = 0;

@@ -34,6 +34,9 @@ static ko_problem *zdt1(void) {
   p->alg.algorithm = NLOPT_LN_NELDERMEAD;
   p->alg.maxeval = 120;
   p->alg.xtol_rel = 1e-6;
+  /* tests/cli/pareto_resume.sh slows the evaluations to kill a run midway */
+  const char *delay = getenv("KO_TEST_DELAY_MS");
+  if (delay) p->delay_s = atof(delay) * 1e-3;
   for (int i = 0; i < 2; i++) {
     ko_design_var v = {0};
     snprintf(v.name, sizeof v.name, "x%d", i + 1);
