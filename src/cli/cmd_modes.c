@@ -18,7 +18,7 @@ static const char usage[] =
     "  --count N           elastic modes wanted (default 20, or all up to --max-hz)\n"
     "  --max-hz F          elastic modes up to F Hz (with --count: at most N of them)\n"
     "  --json              one JSON object on stdout\n"
-    "  --vtk FILE          frame and one vector field per elastic mode (ParaView)\n"
+    "  --vtk FILE          frame + one vector field per elastic mode (.vtu; .vtk: legacy)\n"
     "  --element-scale S   multiply the file's element length by S (0.5: 2x finer)\n"
     "  --lumped            lumped instead of consistent element mass\n"
     "  --with-body         include the driver/engine masses (default: bare frame)";

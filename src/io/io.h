@@ -104,18 +104,10 @@ struct ko_maneuver;
 ko_status ko_io_read_maneuver(const char *path, struct ko_maneuver *out, ko_ctx *ctx);
 
 /* ===== Mode shapes for ParaView (src/io/vtk_modes.c, owner femmodes) =====
- * Legacy VTK ASCII POLYDATA: the frame's nodes (m) and present elements as
- * lines, field data frequency_Hz, and one point vector field mode_1, mode_2,
- * ... per elastic mode of m (rigid-body modes left out), each scaled to a
- * largest nodal translation of 1.  KO_ERR_IO naming the file on failure. */
-ko_status ko_vtk_write_modes(const char *path, const ko_frame *f, const ko_modes *m,
-                             ko_ctx *ctx);
-
-/* ===== Mode shapes for ParaView (src/io/vtk_modes.c, owner femmodes) =====
- * Legacy VTK ASCII POLYDATA: the frame's nodes (m) and present elements as
- * lines, field data frequency_Hz, and one point vector field mode_1, mode_2,
- * ... per elastic mode of m (rigid-body modes left out), each scaled to a
- * largest nodal translation of 1.  KO_ERR_IO naming the file on failure. */
+ * The frame through ko_io_write_vtk (.vtu, or legacy ASCII for ".vtk") with
+ * one point vector field mode_1, mode_2, ... per elastic mode of m
+ * (rigid-body modes left out), each scaled to a largest nodal translation
+ * of 1.  KO_ERR_IO naming the file on failure. */
 ko_status ko_vtk_write_modes(const char *path, const ko_frame *f, const ko_modes *m,
                              ko_ctx *ctx);
 

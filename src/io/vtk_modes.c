@@ -1,54 +1,45 @@
-/* Mode shapes for ParaView: a legacy VTK ASCII POLYDATA file with the frame
- * (nodes as points, beam elements as lines) and one point vector field per
- * mode.  Coordinates in metres (SI, as ParaView takes them); each shape
- * scaled so that its largest nodal translation is 1 (a shape, unitless). */
-#include <errno.h>
+/* Mode shapes for ParaView, through the project's VTK writer
+ * (ko_io_write_vtk, src/io/vtk.c): the frame with one point vector field
+ * mode_1, mode_2, ... per elastic mode, .vtu (XML) or, for a path ending in
+ * ".vtk", legacy ASCII.  Each shape is scaled so that its largest nodal
+ * translation is 1 (a shape, unitless); frequencies are in the caller's
+ * JSON/text output, not in the file. */
 #include <math.h>
 #include <stdio.h>
-#include <string.h>
 
 #include "io/io.h"
 
+enum { KO_VTK_MODE_NAME = 24 };
+
 ko_status ko_vtk_write_modes(const char *path, const ko_frame *f, const ko_modes *m,
                              ko_ctx *ctx) {
-  FILE *fp = fopen(path, "w");
-  if (!fp)
-    return ko_fail_at(ctx, KO_ERR_IO, path, 0, 0, "", "cannot write VTK file: %s",
-                      strerror(errno));
-  size_t nn = f->n_nodes, ne = 0;
-  for (size_t e = 0; e < f->n_elements; e++)
-    if (f->groups[f->elements[e].group].present) ne++;
-  fprintf(fp, "# vtk DataFile Version 3.0\n");
-  fprintf(fp, "kartopt modes of %.64s: %zu rigid-body, %zu elastic\n", f->name, m->n_rigid,
-          m->n - m->n_rigid);
-  fprintf(fp, "ASCII\nDATASET POLYDATA\n");
-  if (m->n > m->n_rigid) { /* field data: frequency of mode_1, mode_2, ... */
-    fprintf(fp, "FIELD FieldData 1\nfrequency_Hz 1 %zu double\n", m->n - m->n_rigid);
-    for (size_t k = m->n_rigid; k < m->n; k++) fprintf(fp, "%.9g\n", m->f_Hz[k]);
+  size_t nn = f->n_nodes, ne = m->n > m->n_rigid ? m->n - m->n_rigid : 0;
+  size_t cap = ne ? ne : 1;
+  double *vals = ko_calloc(ctx, 3 * nn * cap, sizeof *vals);
+  ko_vtk_field *fl = ko_calloc(ctx, cap, sizeof *fl);
+  char (*names)[KO_VTK_MODE_NAME] = ko_calloc(ctx, cap, sizeof *names);
+  ko_status st = KO_OK;
+  if (!vals || !fl || !names) {
+    st = ctx->status;
+    goto done;
   }
-  fprintf(fp, "POINTS %zu double\n", nn);
-  for (size_t i = 0; i < nn; i++)
-    fprintf(fp, "%.9g %.9g %.9g\n", f->xyz[i][0], f->xyz[i][1], f->xyz[i][2]);
-  fprintf(fp, "LINES %zu %zu\n", ne, 3 * ne);
-  for (size_t e = 0; e < f->n_elements; e++)
-    if (f->groups[f->elements[e].group].present)
-      fprintf(fp, "2 %d %d\n", f->elements[e].n1, f->elements[e].n2);
-  if (m->n > m->n_rigid) {
-    fprintf(fp, "POINT_DATA %zu\n", nn);
-    for (size_t k = m->n_rigid; k < m->n; k++) {
-      const double *p = m->phi + k * 6 * nn;
-      double amax = 0;
-      for (size_t i = 0; i < nn; i++)
-        amax = fmax(amax, sqrt(p[6 * i] * p[6 * i] + p[6 * i + 1] * p[6 * i + 1] +
-                               p[6 * i + 2] * p[6 * i + 2]));
-      double s = amax > 0 ? 1 / amax : 0;
-      fprintf(fp, "VECTORS mode_%zu double\n", k - m->n_rigid + 1);
-      for (size_t i = 0; i < nn; i++)
-        fprintf(fp, "%.6e %.6e %.6e\n", s * p[6 * i], s * p[6 * i + 1], s * p[6 * i + 2]);
-    }
+  for (size_t k = 0; k < ne; k++) {
+    const double *p = m->phi + (m->n_rigid + k) * 6 * nn;
+    double *v = vals + k * 3 * nn, amax = 0;
+    for (size_t i = 0; i < nn; i++)
+      amax = fmax(amax, sqrt(p[6 * i] * p[6 * i] + p[6 * i + 1] * p[6 * i + 1] +
+                             p[6 * i + 2] * p[6 * i + 2]));
+    double s = amax > 0 ? 1 / amax : 0;
+    for (size_t i = 0; i < nn; i++)
+      for (int d = 0; d < 3; d++) v[3 * i + (size_t)d] = s * p[6 * i + (size_t)d];
+    snprintf(names[k], sizeof names[k], "mode_%zu", k + 1);
+    fl[k] = (ko_vtk_field){names[k], v, 3, 3};
   }
-  int bad = ferror(fp);
-  if (fclose(fp) != 0 || bad)
-    return ko_fail_at(ctx, KO_ERR_IO, path, 0, 0, "", "error writing VTK file");
-  return KO_OK;
+  ko_vtk_fields fx = {fl, ne, NULL, 0};
+  st = ko_io_write_vtk(f, &fx, path, ctx);
+done:
+  ko_free(vals);
+  ko_free(fl);
+  ko_free(names);
+  return st;
 }

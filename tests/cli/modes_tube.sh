@@ -1,7 +1,7 @@
 # kartopt modes on frames with known answers: a free-free steel tube (six
 # rigid-body modes, then bending pairs at the Euler-Bernoulli frequencies
-# beta L = 4.7300, 7.8532 within 0.5 %), --max-hz and --count, the VTK file
-# (points, lines, one field per mode, frequencies), a flat ladder frame
+# beta L = 4.7300, 7.8532 within 0.5 %), --max-hz and --count, the VTK files
+# (points, lines, one field per mode, legacy and XML), a flat ladder frame
 # symmetric about y = 0 (classification: out-of-plane modes exactly symmetric
 # or antisymmetric, first twisting below first bending), and usage errors.
 set -u
@@ -55,28 +55,37 @@ check "bending pairs at Euler-Bernoulli within 0.5 %" "$tmp/tube.json" \
 check "mode types named" "$tmp/tube.json" \
   "len(j['mode_types']) == 4 and set(j['mode_types']) <= {'bending', 'twisting', 'in-plane'}"
 
-# VTK: 41 points, 40 lines, frequency field data equal to the JSON, mode_1..mode_4
-if python3 - "$tmp/tube.vtk" "$tmp/tube.json" <<'PY'
-import json, sys
+# VTK (legacy, through ko_io_write_vtk): 41 points, 40 line cells, mode_1..mode_4
+# point vectors, each scaled to a largest translation of 1, and the shape of
+# mode 1 equal to the one in the .vtu file
+"$kartopt" modes "$tmp/tube.yaml" --count 4 --vtk "$tmp/tube.vtu" >/dev/null || { echo "FAIL .vtu"; fail=1; }
+if python3 - "$tmp/tube.vtk" "$tmp/tube.vtu" <<'PY'
+import re, sys
 lines = open(sys.argv[1]).read().split("\n")
-j = json.load(open(sys.argv[2]))
 assert lines[0].startswith("# vtk DataFile Version")
-assert lines[2] == "ASCII" and lines[3] == "DATASET POLYDATA"
-i = lines.index("frequency_Hz 1 4 double")
-freqs = [float(x) for x in lines[i + 1:i + 5]]
-assert all(abs(a - b) < 1e-6 * b for a, b in zip(freqs, j["frequencies_Hz"])), freqs
+assert "ASCII" in lines and "DATASET UNSTRUCTURED_GRID" in lines
 p = [l for l in lines if l.startswith("POINTS")][0].split()
 assert p[1] == "41", p
-l = [l for l in lines if l.startswith("LINES")][0].split()
-assert l[1] == "40" and l[2] == "120", l
+c = [l for l in lines if l.startswith("CELLS")][0].split()
+assert c[1] == "40" and c[2] == "120", c
 assert "POINT_DATA 41" in lines
+shapes = {}
 for k in range(1, 5):
-    s = lines.index("VECTORS mode_%d double" % k)
+    s = lines.index("mode_%d 3 41 double" % k)
     vec = [list(map(float, x.split())) for x in lines[s + 1:s + 42]]
+    assert all(len(v) == 3 for v in vec)
     amax = max((v[0]**2 + v[1]**2 + v[2]**2) ** 0.5 for v in vec)
-    assert abs(amax - 1) < 1e-5, amax   # each shape scaled to a largest translation of 1
+    assert abs(amax - 1) < 1e-9, amax   # each shape scaled to a largest translation of 1
+    shapes[k] = vec
+xml = open(sys.argv[2]).read()
+m = re.search(r'Name="mode_1"[^>]*>([^<]*)<', xml)
+assert m, "no mode_1 in the .vtu"
+vals = list(map(float, m.group(1).split()))
+assert len(vals) == 123
+flat = [x for v in shapes[1] for x in v]
+assert max(abs(a - b) for a, b in zip(vals, flat)) < 1e-12
 PY
-then echo "ok   VTK file"; else echo "FAIL VTK file"; fail=1; fi
+then echo "ok   VTK files (.vtk and .vtu)"; else echo "FAIL VTK files"; fail=1; fi
 
 # --max-hz alone: every elastic mode up to 30 Hz (the two pairs), nothing above
 "$kartopt" modes "$tmp/tube.yaml" --max-hz 30 --json >"$tmp/max.json" || { echo "FAIL --max-hz"; fail=1; }
