@@ -16,12 +16,13 @@ const char ko_cmd_loads_summary[] =
     "quasi-static wheel loads, lift and body motion for given accelerations and steer";
 
 static const char usage[] =
-    "kartopt loads FRAME --ax-g A --ay-g B --steer-deg D [--json] [--rigid]\n"
-    "  FRAME          frame file with a vehicle: block\n"
+    "kartopt loads FRAME --ax-g A --ay-g B --steer-deg D [--json] [--rigid] [--vehicle F]\n"
+    "  FRAME          frame file (.yaml with a vehicle: block, or .bdf with --vehicle)\n"
     "  --ax-g A       longitudinal acceleration of the CG in g (braking < 0)\n"
     "  --ay-g B       lateral acceleration of the CG in g (a left turn > 0)\n"
     "  --steer-deg D  steering-wheel angle in deg (left > 0), default 0\n"
     "  --rigid        rigid chassis (C_ch = 0) instead of the condensed frame\n"
+    "  --vehicle F    read the vehicle: block from F (YAML) instead of FRAME\n"
     "  --json         one JSON object on stdout";
 
 static const char *const wheel_names[KO_NWHEELS] = {"FL", "FR", "RL", "RR"};
@@ -33,7 +34,7 @@ static json_t *array4(const double v[4], double scale) {
 }
 
 int ko_cmd_loads(int argc, char **argv) {
-  const char *path = NULL;
+  const char *path = NULL, *vpath = NULL;
   int as_json = 0, rigid = 0, have_ax = 0, have_ay = 0;
   double ax_g = 0, ay_g = 0, steer_deg = 0;
   for (int i = 1; i < argc; i++) {
@@ -42,6 +43,9 @@ int ko_cmd_loads(int argc, char **argv) {
       return 0;
     } else if (!strcmp(argv[i], "--json")) {
       as_json = 1;
+    } else if (!strcmp(argv[i], "--vehicle")) {
+      if (i + 1 >= argc) return ko_cli_usage_error("loads", usage, "--vehicle needs a file");
+      vpath = argv[++i];
     } else if (!strcmp(argv[i], "--rigid")) {
       rigid = 1;
     } else if (!strcmp(argv[i], "--ax-g") || !strcmp(argv[i], "--ay-g") ||
@@ -73,7 +77,7 @@ int ko_cmd_loads(int argc, char **argv) {
   ko_frame *f = NULL;
   ko_vehicle v;
   if (ko_cli_load_frame(path, &f, &ctx)) return ko_cli_fail("loads", &ctx);
-  if (ko_io_read_vehicle(path, f, &v, &ctx)) {
+  if (ko_io_read_vehicle(vpath ? vpath : path, f, &v, &ctx)) {
     ko_frame_destroy(&f);
     return ko_cli_fail("loads", &ctx);
   }

@@ -14,17 +14,18 @@ const char ko_cmd_steering_summary[] =
     "steering kinematics: wheel angles, Ackermann, hub jacking vs steering-wheel angle";
 
 static const char usage[] =
-    "kartopt steering FRAME [--json] [--max-deg D] [--step-deg S]\n"
-    "  FRAME          frame file with a vehicle: block\n"
+    "kartopt steering FRAME [--json] [--max-deg D] [--step-deg S] [--vehicle F]\n"
+    "  FRAME          frame file (.yaml with a vehicle: block, or .bdf with --vehicle)\n"
     "  --json         one JSON object on stdout\n"
     "  --max-deg D    table from -D to +D deg at the steering wheel (default: the\n"
     "                 vehicle's max_steering_wheel_deg)\n"
-    "  --step-deg S   table step in deg (default 5)";
+    "  --step-deg S   table step in deg (default 5)\n"
+    "  --vehicle F    read the vehicle: block from F (YAML) instead of FRAME";
 
 enum { MAX_ROWS = 2001 };
 
 int ko_cmd_steering(int argc, char **argv) {
-  const char *path = NULL;
+  const char *path = NULL, *vpath = NULL;
   int as_json = 0;
   double max_deg = NAN, step_deg = 5.0;
   for (int i = 1; i < argc; i++) {
@@ -33,6 +34,9 @@ int ko_cmd_steering(int argc, char **argv) {
       return 0;
     } else if (!strcmp(argv[i], "--json")) {
       as_json = 1;
+    } else if (!strcmp(argv[i], "--vehicle")) {
+      if (i + 1 >= argc) return ko_cli_usage_error("steering", usage, "--vehicle needs a file");
+      vpath = argv[++i];
     } else if (!strcmp(argv[i], "--max-deg") || !strcmp(argv[i], "--step-deg")) {
       double v;
       if (i + 1 >= argc || ko_cli_parse_double(argv[i + 1], &v) || !(v > 0) || v > 720)
@@ -55,7 +59,7 @@ int ko_cmd_steering(int argc, char **argv) {
   ko_frame *f = NULL;
   ko_vehicle v;
   if (ko_cli_load_frame(path, &f, &ctx)) return ko_cli_fail("steering", &ctx);
-  ko_status st = ko_io_read_vehicle(path, f, &v, &ctx);
+  ko_status st = ko_io_read_vehicle(vpath ? vpath : path, f, &v, &ctx);
   ko_frame_destroy(&f);
   if (st) return ko_cli_fail("steering", &ctx);
   if (!isfinite(max_deg)) max_deg = v.steering.max_wheel_rad / KO_DEG;

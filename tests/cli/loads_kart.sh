@@ -13,6 +13,9 @@ trap 'rm -rf "$tmp"' EXIT
 "$kartopt" loads "$kart" --ax-g -0.8 --ay-g 0.6 --steer-deg 10 --json >"$tmp/flex.json"
 "$kartopt" loads "$kart" --ax-g 0 --ay-g 1.5 --steer-deg 20 --json >"$tmp/lift.json"
 "$kartopt" loads "$kart" --ax-g 0 --ay-g 1.5 --steer-deg 20 | grep -q "lifted"
+# the vehicle block from another file: the same result
+"$kartopt" loads "$KO_SOURCE_DIR/tests/data/vehicle/kart-frame.yaml" --vehicle "$kart" \
+  --ax-g -0.8 --ay-g 0.6 --steer-deg 10 --json >"$tmp/flex2.json"
 set +e
 "$kartopt" loads "$kart" --ax-g 0 --ay-g 3 --steer-deg 0 --json >"$tmp/roll.json" 2>"$tmp/roll.err"
 rc=$?
@@ -49,6 +52,8 @@ assert close(sum(F), m * g, 1e-10)
 assert close(sum(yi * Fi for yi, Fi in zip(y, F)), -m * ay * h, 0, 1e-8 * m * g)
 assert close(sum(xi * Fi for xi, Fi in zip(x, F)), -m * ax * h, 0, 1e-8 * m * g)
 assert f["roll_deg"] > 0           # left turn: the body rolls to the right
+f2 = json.load(open(d + "/flex2.json"))
+assert f2["loads_N"] == f["loads_N"] and f2["gaps_mm"] == f["gaps_mm"]
 
 l = json.load(open(d + "/lift.json"))
 assert l["status"] == "ok"
