@@ -135,7 +135,8 @@ void ko_met_sample(ko_metrics *met, ko_met_acc *acc, const ko_maneuver *m, int p
 void ko_met_end(ko_metrics *met, ko_met_acc *acc, const ko_maneuver *m) {
   for (int i = 0; i < 4; i++)
     if (!isfinite(met->min_load_N[i])) met->min_load_N[i] = 0.0;
-  if (!isfinite(met->inner_rear_min_load_N)) met->inner_rear_min_load_N = 0.0;
+  /* no cornering sample: no inner wheel to speak of */
+  if (!isfinite(met->inner_rear_min_load_N)) met->inner_rear_min_load_N = NAN;
   for (size_t p = 0; p < met->n_phases; p++) {
     ko_phase_metrics *ph = &met->phases[p];
     for (int i = 0; i < 4; i++)

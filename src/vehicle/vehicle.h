@@ -287,7 +287,7 @@ typedef struct ko_metrics {
    * during the cornering phase(s) (sine, circle: the whole run) */
   double inner_rear_lift_time_s;
   double inner_rear_max_lift_m;
-  double inner_rear_min_load_N;
+  double inner_rear_min_load_N;     /* NaN when the run has no cornering sample */
   double min_load_N[KO_NWHEELS];    /* over the run */
   double lift_time_not_cornering_s; /* any wheel off in braking/acceleration/other */
   /* closed-loop corner */
