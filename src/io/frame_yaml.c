@@ -184,8 +184,9 @@ static ko_status parse_dofs(reader *r, const ko_ynode *n, unsigned *mask) {
 static const char *const material_keys[] = {"E_GPa", "nu", "G_GPa", "density_kg_m3",
                                             "yield_MPa", NULL};
 
-/* Reads a material map into m (defaults already in m).  partial: an
- * override, where nu alone recomputes G from the current E. */
+/* Reads a material map into m over the values already in m (steel for a
+ * definition, the current values for an override).  G = E / (2 (1 + nu));
+ * a key left out keeps nu (so E alone rescales G). */
 static ko_status parse_material(reader *r, const ko_ynode *n, ko_material *m) {
   ko_status st = ko_yaml_expect_map(n, material_keys, r->ctx);
   if (st) return st;
