@@ -95,7 +95,7 @@ int ko_cmd_modes(int argc, char **argv) {
             m->n_rigid, m->n_rigid > 6 ? " (the frame has a mechanism)" : "");
   if (as_json) {
     json_t *o = json_object(), *rb = json_array(), *fr = json_array(), *ty = json_array(),
-           *zs = json_array(), *sy = json_array();
+           *zs = json_array(), *sy = json_array(), *ge = json_array();
     for (size_t k = 0; k < m->n; k++) {
       if (k < m->n_rigid) {
         json_array_append_new(rb, json_real(m->f_Hz[k]));
@@ -105,6 +105,13 @@ int ko_cmd_modes(int argc, char **argv) {
       json_array_append_new(ty, json_string(ko_mode_type_name(m->type[k])));
       json_array_append_new(zs, json_real(m->z_share[k]));
       json_array_append_new(sy, json_real(m->symmetry[k]));
+      json_t *jg = json_object();
+      double tot = 0;
+      for (size_t g = 0; g < m->n_groups; g++) tot += m->group_energy[k * m->n_groups + g];
+      for (size_t g = 0; g < m->n_groups; g++)
+        json_object_set_new(jg, f->groups[g].name,
+                            json_real(tot > 0 ? m->group_energy[k * m->n_groups + g] / tot : 0));
+      json_array_append_new(ge, jg);
     }
     json_object_set_new(o, "frame", json_string(f->name));
     json_object_set_new(o, "file", json_string(path));
@@ -114,6 +121,7 @@ int ko_cmd_modes(int argc, char **argv) {
     json_object_set_new(o, "mode_types", ty);
     json_object_set_new(o, "z_energy_share", zs);
     json_object_set_new(o, "z_symmetry", sy);
+    json_object_set_new(o, "group_energy_share", ge);
     json_object_set_new(o, "first_bending_Hz", isnan(first_bend) ? json_null() : json_real(first_bend));
     json_object_set_new(o, "first_twisting_Hz", isnan(twist[0]) ? json_null() : json_real(twist[0]));
     json_object_set_new(o, "second_twisting_Hz", isnan(twist[1]) ? json_null() : json_real(twist[1]));
@@ -127,10 +135,21 @@ int ko_cmd_modes(int argc, char **argv) {
     printf("  rigid-body modes (%zu):", m->n_rigid);
     for (size_t k = 0; k < m->n_rigid; k++) printf(" %.3g", m->f_Hz[k]);
     printf(" Hz\n");
-    printf("  %4s %10s  %-9s %8s %9s\n", "mode", "f (Hz)", "type", "z share", "symmetry");
-    for (size_t k = m->n_rigid; k < m->n; k++)
-      printf("  %4zu %10.2f  %-9s %8.3f %+9.3f\n", k - m->n_rigid + 1, m->f_Hz[k],
-             ko_mode_type_name(m->type[k]), m->z_share[k], m->symmetry[k]);
+    printf("  %4s %10s  %-9s %8s %9s  %s\n", "mode", "f (Hz)", "type", "z share", "symmetry",
+           "group with most strain energy");
+    for (size_t k = m->n_rigid; k < m->n; k++) {
+      size_t gmax = 0;
+      double tot = 0;
+      const double *ge = m->group_energy + k * m->n_groups;
+      for (size_t g = 0; g < m->n_groups; g++) {
+        tot += ge[g];
+        if (ge[g] > ge[gmax]) gmax = g;
+      }
+      printf("  %4zu %10.2f  %-9s %8.3f %+9.3f  %s %.0f %%\n", k - m->n_rigid + 1, m->f_Hz[k],
+             ko_mode_type_name(m->type[k]), m->z_share[k], m->symmetry[k],
+             m->n_groups ? f->groups[gmax].name : "-",
+             tot > 0 && m->n_groups ? 100 * ge[gmax] / tot : 0.0);
+    }
     char b[3][32];
     const double v[3] = {first_bend, twist[0], twist[1]};
     for (int k = 0; k < 3; k++)

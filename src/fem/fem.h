@@ -454,6 +454,9 @@ typedef struct ko_modes {
   double *z_share;  /* share of translational kinetic energy in z (0..1) */
   double *symmetry; /* z-field symmetry about the x-z plane: +1 sym, -1 antisym */
   double *phi;     /* 6 n_nodes x n column-major, mass-normalised (1/sqrt(kg)) */
+  size_t n_groups;      /* frame groups */
+  double *group_energy; /* n x n_groups: modal strain energy per tube group (J per
+                           unit modal amplitude; sums to lambda/2 over groups) */
   size_t n_free;   /* reduced DOFs of the eigenproblem */
   double max_residual;
   double seconds;  /* wall time of assembly + eigen-solve */

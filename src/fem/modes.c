@@ -485,6 +485,7 @@ void ko_modes_destroy(ko_modes **m) {
   ko_free((*m)->type);
   ko_free((*m)->z_share);
   ko_free((*m)->symmetry);
+  ko_free((*m)->group_energy);
   ko_free((*m)->phi);
   ko_free(*m);
   *m = NULL;
@@ -603,6 +604,39 @@ done:
   return st;
 }
 
+/* Modal strain energy per tube group: E_kg = sum_{e in g} u_e^T K_e u_e / 2
+ * with u_e the element's 12 global DOFs of mode k (sum over groups =
+ * lambda_k / 2 for a mass-normalised shape).  Element matrices computed once
+ * per element, not per mode. */
+static ko_status group_energies(const ko_frame *f, ko_modes *m, int lumped, ko_ctx *ctx) {
+  size_t ng = f->n_groups, nn = f->n_nodes;
+  m->n_groups = ng;
+  m->group_energy = ko_calloc(ctx, (m->n ? m->n : 1) * (ng ? ng : 1), sizeof *m->group_energy);
+  if (!m->group_energy) return ctx->status;
+  double K[144], u[12], ku;
+  for (size_t e = 0; e < f->n_elements; e++) {
+    const ko_element *el = &f->elements[e];
+    if (!f->groups[el->group].present) continue;
+    ko_status st = ko_element_matrices(f, e, lumped, K, NULL, ctx);
+    if (st) return st;
+    for (size_t k = 0; k < m->n; k++) {
+      const double *p = m->phi + k * 6 * nn;
+      for (int d = 0; d < 6; d++) {
+        u[d] = p[6 * (size_t)el->n1 + (size_t)d];
+        u[6 + d] = p[6 * (size_t)el->n2 + (size_t)d];
+      }
+      double en = 0;
+      for (int i = 0; i < 12; i++) {
+        ku = 0;
+        for (int j = 0; j < 12; j++) ku += K[12 * i + j] * u[j];
+        en += u[i] * ku;
+      }
+      m->group_energy[k * ng + (size_t)el->group] += 0.5 * en;
+    }
+  }
+  return KO_OK;
+}
+
 ko_status ko_modes_compute(const ko_frame *f, const ko_modes_options *opt, ko_modes **out,
                            ko_ctx *ctx) {
   *out = NULL;
@@ -662,6 +696,7 @@ ko_status ko_modes_compute(const ko_frame *f, const ko_modes_options *opt, ko_mo
     ko_fem_expand(fem, e->phi + k * e->n_dof, m->phi + k * 6 * nn);
   }
   if ((st = classify(f, m, o.with_body, ctx))) goto fail;
+  if ((st = group_energies(f, m, o.lumped, ctx))) goto fail;
   m->seconds = ko_seconds() - t0;
   ko_eigs_destroy(&e);
   ko_fem_destroy(&fem);

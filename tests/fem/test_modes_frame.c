@@ -222,6 +222,14 @@ static void test_ladder(void) {
     }
   }
   KO_CHECK(n_bend >= 1 && n_twist >= 1 && n_in >= 1);
+  /* modal strain energy by group sums to phi^T K phi / 2 = lambda / 2 */
+  KO_CHECK(m->n_groups == 1);
+  for (size_t k = 0; k < m->n; k++) {
+    double sum = 0;
+    for (size_t g = 0; g < m->n_groups; g++) sum += m->group_energy[k * m->n_groups + g];
+    if (k < m->n_rigid) KO_CHECK(fabs(sum) < 1e-6 * m->lambda[m->n - 1]);
+    else KO_CHECK_CLOSE(sum, 0.5 * m->lambda[k], 1e-8, 0);
+  }
   KO_CHECK(first_twist < first_bend);
 
   /* FRF reciprocity between two corners, vertical. */
