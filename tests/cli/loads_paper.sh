@@ -12,6 +12,10 @@ trap 'rm -rf "$tmp"' EXIT
 
 "$kartopt" loads "$frames/paper-kart.yaml" --ax-g 0 --ay-g 0 --json >"$tmp/static.json"
 "$kartopt" loads "$frames/paper-kart.yaml" --ax-g -0.5 --ay-g 0.8 --steer-deg 8 --json >"$tmp/comb.json"
+# the same kart through a Nastran deck, the vehicle block from the YAML file
+"$kartopt" export "$frames/paper-kart.yaml" --bdf "$tmp/kart.bdf" >/dev/null
+"$kartopt" loads "$tmp/kart.bdf" --vehicle "$frames/paper-kart.yaml" --ax-g -0.5 --ay-g 0.8 \
+  --steer-deg 8 --json >"$tmp/bdf.json"
 for c in 1 3 4; do
   "$kartopt" loads "$frames/paper-config$c.yaml" --ax-g 0 --ay-g 0.9 --steer-deg 10 --json >"$tmp/c$c.json"
 done
@@ -34,6 +38,9 @@ assert all(Fi * gi == 0 for Fi, gi in zip(F, c["gaps_mm"]))
 assert close(sum(F), m * g, 1e-10)
 assert close(sum(yi * Fi for yi, Fi in zip(y, F)), -m * ay * h, 0, 1e-8 * m * g)
 assert close(sum(xi * Fi for xi, Fi in zip(x, F)), -m * ax * h, 0, 1e-8 * m * g)
+bd = json.load(open(d + "/bdf.json"))
+assert all(close(u, v, 1e-6, 1e-6) for u, v in zip(bd["loads_N"], F)), (bd["loads_N"], F)
+assert bd["in_contact"] == c["in_contact"]
 rl = {k: json.load(open(d + "/c%d.json" % k))["loads_N"][2] for k in (1, 3, 4)}
 print("inner rear load at 0.9 g, 10 deg:", rl)
 assert rl[1] < rl[3] and rl[1] < rl[4], rl
