@@ -1,9 +1,9 @@
 # kartopt loads on the reference kart (frames/paper-kart.yaml, condensed
 # frame): axle loads by statics, equilibrium under combined braking and
-# cornering with steer, the same loads through an exported Nastran deck, and the paper's finding that the stiffer frames lift
-# the inner rear wheel more readily: at 10 deg of steer and 0.9 g the inner
-# rear load of configuration 1 is below those of configurations 3 (35x2
-# axle) and 4 (28x2 main tubes).
+# cornering with steer, the same loads through an exported Nastran deck, and
+# the paper's finding that the stiffer frames lift the inner rear wheel more
+# readily: at 10 deg of steer and 0.9 g the inner rear load of configuration
+# 1 is below those of configurations 3 (35x2 axle) and 4 (28x2 main tubes).
 set -euo pipefail
 kartopt=$1
 frames=$KO_SOURCE_DIR/frames
