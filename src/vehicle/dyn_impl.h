@@ -25,6 +25,7 @@ struct ko_sim {
   double sw_max_rad;      /* steering-wheel range of the table */
   double tab_sw[KO_STEER_TABLE_N];   /* steering-wheel angle, increasing */
   double tab_mean[KO_STEER_TABLE_N]; /* mean front wheel angle, increasing */
+  double loop_rate;       /* estimated contraction of the algebraic loop (per run) */
 };
 
 /* The command of one evaluation: steer and target speed. */

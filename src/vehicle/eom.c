@@ -123,7 +123,7 @@ ko_status ko_dyn_eval(ko_sim *s, const ko_sim_options *opt, int paper, const dou
   ev->torque_N_m = T;
   const double F_drag = -0.5 * v->air_density_kg_per_m3 * v->CdA_m2 * vx * fabs(vx);
 
-  double ax = a_guess[0], ay = a_guess[1];
+  double ax = a_guess[0], ay = a_guess[1], err_prev = 0;
   double sumFx = 0, sumFy = 0, Mz = 0;
   const int maxit = opt->lag ? 1 : (opt->loop_max_iter > 0 ? opt->loop_max_iter : 1);
   int it;
@@ -161,7 +161,17 @@ ko_status ko_dyn_eval(ko_sim *s, const ko_sim_options *opt, int paper, const dou
       return ko_fail(ctx, KO_ERR_NUMERIC, "non-finite forces in the algebraic loop "
                                           "(a_x %g, a_y %g m/s^2)", axn, ayn);
     }
-    if (opt->lag || err <= opt->loop_tol_m_per_s2) break;
+    /* The map contracts by about rho per iteration, so the error left in
+     * the new accelerations is about rho/(1 - rho) times the last change:
+     * stop when that is within the tolerance.  rho is estimated from the
+     * ratio of successive changes, averaged over the run. */
+    if (it > 1 && err_prev > 0) {
+      double ratio = fmin(fmax(err / err_prev, 0.05), 0.9);
+      s->loop_rate = 0.8 * s->loop_rate + 0.2 * ratio;
+    }
+    err_prev = err;
+    double rho = fmin(fmax(s->loop_rate, 0.05), 0.9);
+    if (opt->lag || err * rho / (1.0 - rho) <= opt->loop_tol_m_per_s2) break;
     if (it >= maxit) {
       ev->iterations = it;
       return ko_fail(ctx, KO_ERR_NOT_CONVERGED,

@@ -174,6 +174,7 @@ static ko_status run_once(ko_sim *s, const ko_maneuver *m, double vc, int stop_o
   ko_track_pos tp, tps;
   ko_eval ev, evs;
   st = update_tires(s, &opt, x[KO_S_VX], 1, ctx);
+  s->loop_rate = 0.5; /* until measured: stop when the last change is within tol */
   size_t n = 0;
   for (; !st; n++) {
     const double t = (double)n * dt;
