@@ -377,7 +377,7 @@ static ko_status parse_mesh(reader *r, const ko_ynode *n) {
   ko_ynode vb;
   if (!st && r->max_bend_rad > KO_PI / 2 && ko_yaml_get(n, "max_bend_angle_deg", &vb))
     st = ko_yaml_fail(r->ctx, &vb, "max_bend_angle_deg must be at most 90");
-  r->mesh_at = *n;
+  if (!ko_yaml_get(n, "element_length_mm", &r->mesh_at) && !r->mesh_at.doc) r->mesh_at = *n;
   return st;
 }
 
@@ -904,9 +904,33 @@ static void default_ref(const rd_piece *p, const double axis[3], double ref[3]) 
   if (fabs(ko_vec3_dot(a, ref)) > 0.99) memcpy(ref, fabs(a[0]) > 0.99 ? z : x, sizeof x);
 }
 
+/* Elements of piece p at target length h: ceil(L/h), and at least
+ * ceil(theta / max_bend) along a bend.  As a double, to check it first. */
+static double piece_elements(const reader *r, const rd_piece *p, double h) {
+  double ne = ceil(piece_length(p) / h - 1e-9);
+  if (p->arc) ne = fmax(ne, ceil(p->theta / r->max_bend_rad - 1e-9));
+  return fmax(ne, 1.0);
+}
+
+#define KO_MAX_ELEMENTS 4e6
+
 static ko_status mesh_tubes(reader *r) {
   ko_ctx *ctx = r->ctx;
   double scale = r->opt && r->opt->element_length_scale > 0 ? r->opt->element_length_scale : 1;
+  double total = 0;
+  for (size_t t = 0; t < r->n_tubes; t++) {
+    const rd_tube *tb = &r->tubes[t];
+    double h = (tb->h_m > 0 ? tb->h_m : r->h_m) * scale;
+    for (size_t k = 0; k < tb->n_pieces; k++)
+      total += piece_elements(r, &r->pieces[tb->first_piece + k], h);
+    if (total > KO_MAX_ELEMENTS) {
+      ko_ynode at = r->mesh_at.doc ? r->mesh_at : r->root_last;
+      if (tb->h_m > 0 && !ko_yaml_get(&tb->at, "element_length_mm", &at)) at = tb->at;
+      return ko_yaml_fail(ctx, &at, "the element length gives more than %.0f elements (at "
+                          "tube '%s'): use a longer element_length_mm", KO_MAX_ELEMENTS,
+                          tb->name);
+    }
+  }
   for (size_t t = 0; t < r->n_tubes; t++) {
     const rd_tube *tb = &r->tubes[t];
     double h = (tb->h_m > 0 ? tb->h_m : r->h_m) * scale;
@@ -920,13 +944,7 @@ static ko_status mesh_tubes(reader *r) {
     if (st) return st;
     for (size_t k = 0; k < tb->n_pieces; k++) {
       const rd_piece *p = &r->pieces[tb->first_piece + k];
-      double L = piece_length(p);
-      size_t ne = (size_t)ceil(L / h - 1e-9);
-      if (p->arc) {
-        size_t na = (size_t)ceil(p->theta / r->max_bend_rad - 1e-9);
-        if (na > ne) ne = na;
-      }
-      if (ne < 1) ne = 1;
+      size_t ne = (size_t)piece_elements(r, p, h);
       double x0[3];
       int n0;
       piece_at(p, 0, x0);

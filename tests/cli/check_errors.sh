@@ -49,6 +49,7 @@ expect bad-not-optional.yaml 5 21 'overrides.groups.main.present' "not optional"
 expect bad-disconnected.yaml 13 6 'tubes[1]' "not connected"
 expect bad-bend-radius.yaml 11 6 'tubes[0]' "bend radius too large"
 expect bad-link-dofs.yaml 4 65 'links[0].dofs[1]' "outside 1..6"
+expect bad-too-fine.yaml 3 27 'mesh.element_length_mm' "more than 4000000 elements"
 expect bad-unknown-material.yaml 4 40 'groups.main.material' "material 'titanium' is not defined"
 
 # a file that does not exist: exit 2 naming it
