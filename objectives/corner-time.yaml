@@ -9,8 +9,7 @@
 # stress, a torsional-stiffness floor, all four wheels down while braking
 # and accelerating, no rollover.
 name: corner-time
-frame: ../frames/paper-kart.yaml
-vehicle: reference-vehicle.yaml
+frame: reference-kart.yaml
 maneuver: maneuvers/corner.yaml
 variables:
   - group: main

@@ -6,8 +6,7 @@
 # rollover.  Variables: the principal structure's wall and the rear axle,
 # the rear bar enumerated.
 name: lift
-frame: ../frames/paper-kart.yaml
-vehicle: reference-vehicle.yaml
+frame: reference-kart.yaml
 maneuver: maneuvers/paper-corner.yaml
 variables:
   - group: main

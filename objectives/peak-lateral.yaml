@@ -4,8 +4,7 @@
 # axle (configuration 3) the lowest.  Variables: the principal structure
 # and the rear axle; frame-mass cap, no rollover.
 name: peak-lateral
-frame: ../frames/paper-kart.yaml
-vehicle: reference-vehicle.yaml
+frame: reference-kart.yaml
 maneuver: maneuvers/paper-corner.yaml
 variables:
   - group: main

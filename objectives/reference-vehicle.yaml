@@ -6,6 +6,10 @@
 # stiffness 64.5 N/mm front and 61.3 N/mm rear at 0.8 bar, rear axle 0.2 kg
 # m^2, brake 200 N m, engine 20.1 kW; the reference steering linkage
 # (docs/vehicle.md) with 20 deg caster and 12 deg kingpin inclination.
+# It extends the paper's frame, so it is also a complete frame file (see
+# reference-kart.yaml, the name the problem files use as their frame).
+extend: ../frames/paper-kart.yaml
+name: reference-vehicle
 vehicle:
   mass_kg: 135
   yaw_inertia_kg_m2: 11.0

@@ -4,8 +4,7 @@
 # the rear axle's size, with a frame-mass cap; COBYLA, 24 evaluations, the
 # maneuver on a coarser 4 ms step and a 0.2 m/s corner-speed search.
 name: smoke
-frame: ../frames/paper-kart.yaml
-vehicle: reference-vehicle.yaml
+frame: reference-kart.yaml
 maneuver: maneuvers/corner.yaml
 maneuver_settings: {dt_ms: 4, speed_tol_m_per_s: 0.2}
 variables:

@@ -51,7 +51,8 @@ static ko_status read_text(const char *path, char **out, size_t *len, ko_ctx *ct
 }
 
 /* A path named at node n, resolved against the file's directory; the file
- * must exist (its bytes join the inputs hash). */
+ * must exist.  Its bytes, and for YAML files those of every file it
+ * `extend`s, join the inputs hash. */
 static ko_status named_path(const ko_ynode *n, char *out, size_t size, ko_sha256 *h,
                             ko_ctx *ctx) {
   const char *name;
@@ -74,6 +75,19 @@ static ko_status named_path(const ko_ynode *n, char *out, size_t size, ko_sha256
   ko_sha256_update(h, out, strlen(out) + 1);
   ko_sha256_update(h, text, len + 1);
   ko_free(text);
+  size_t m = strlen(out);
+  if (m > 5 && (!strcmp(out + m - 5, ".yaml") || !strcmp(out + m - 4, ".yml"))) {
+    ko_yaml_chain chain = {0};
+    if (ko_yaml_chain_load(out, "extend", &chain, &sub) == KO_OK) {
+      for (size_t i = 0; i + 1 < chain.n; i++) { /* the files it extends */
+        if (read_text(chain.docs[i]->path, &text, &len, &sub)) continue;
+        ko_sha256_update(h, text, len + 1);
+        ko_free(text);
+      }
+    }
+    /* a broken chain is the frame reader's error to report, with its position */
+    ko_yaml_chain_free(&chain);
+  }
   return KO_OK;
 }
 

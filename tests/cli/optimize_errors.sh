@@ -10,8 +10,8 @@ exe=$1
 src=${KO_SOURCE_DIR:?}
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-head_common="frame: $src/frames/paper-kart.yaml
-vehicle: $src/objectives/reference-vehicle.yaml
+head_common="frame: $src/objectives/reference-kart.yaml
+regulations: on
 maneuver: $src/objectives/maneuvers/corner.yaml"
 
 # expect FILE EXIT 'file:line:col: key' 'message part'

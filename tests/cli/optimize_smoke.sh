@@ -4,7 +4,8 @@
 # 24 evaluations.  Asserts the budget was spent without failures, the best
 # design is feasible, inside its bounds, no slower than the paper's original
 # configuration (the start point, evaluation 0), and that best.yaml is a
-# frame file that other commands accept with the optimised sizes.
+# frame file that other commands accept with the optimised sizes (check, and
+# condense giving the same torsional stiffness).
 set -euo pipefail
 exe=$1
 src=${KO_SOURCE_DIR:?}
@@ -12,6 +13,7 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 "$exe" optimize "$src/objectives/smoke.yaml" --out "$tmp/out" --json > "$tmp/summary.json"
 "$exe" check "$tmp/out/best.yaml" --json > "$tmp/check.json"
+"$exe" condense "$tmp/out/best.yaml" --json > "$tmp/condense.json"
 test -s "$tmp/out/convergence.png"
 python3 - "$tmp" <<'PY'
 import json, sqlite3, sys
@@ -44,6 +46,9 @@ assert abs(g["main"]["t_mm"] - x["main.t_mm"]) < 1e-9, g["main"]
 assert abs(g["axle"]["od_mm"] - x["axle.od_mm"]) < 1e-9, g["axle"]
 assert abs(g["axle"]["t_mm"] - x["axle.t_mm"]) < 1e-9, g["axle"]
 assert abs(g["main"]["od_mm"] - 32.0) < 1e-12
+# and kartopt condense of best.yaml gives the torsional stiffness the run scored
+k = json.load(open(tmp + "/condense.json"))
+assert abs(k["torsional_stiffness_Nmm_per_deg"] / m["torsional_stiffness_Nmm_per_deg"] - 1) < 1e-9, k
 print("smoke: corner time %.6f s (original %.6f s), mass %.3f kg" %
       (b["objective"], rows[0][1], m["frame_mass_kg"]))
 PY

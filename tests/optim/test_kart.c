@@ -123,7 +123,7 @@ int main(void) {
   ko_ctx_init(&ctx);
   KO_CHECK(ko_kart_evaluator_create(p, &in, &ev, &ctx) == KO_ERR_INPUT);
   KO_CHECK(strstr(ctx.message, "unknown group 'main_rails'") != NULL);
-  KO_CHECK(strstr(ctx.file, "corner-time.yaml") != NULL && ctx.line == 17);
+  KO_CHECK(strstr(ctx.file, "corner-time.yaml") != NULL && ctx.line == 16);
   KO_CHECK(ev == NULL);
   ko_frame_destroy(&frame);
   ko_problem_destroy(&p);

@@ -129,6 +129,17 @@ static void test_good(void) {
   KO_CHECK_OK(ko_io_read_problem(path, &p, &ctx), &ctx);
   if (p) KO_CHECK(strcmp(hash1, p->inputs_hash) != 0);
   ko_problem_destroy(&p);
+  /* ... and the files the frame extends */
+  write_file("base.yaml", "name: base\n");
+  write_file("frame.yaml", "extend: base.yaml\nname: stub3\n");
+  KO_CHECK_OK(ko_io_read_problem(path, &p, &ctx), &ctx);
+  if (p) memcpy(hash1, p->inputs_hash, 65);
+  ko_problem_destroy(&p);
+  write_file("base.yaml", "name: base2\n");
+  KO_CHECK_OK(ko_io_read_problem(path, &p, &ctx), &ctx);
+  if (p) KO_CHECK(strcmp(hash1, p->inputs_hash) != 0);
+  ko_problem_destroy(&p);
+  write_file("frame.yaml", frame_stub);
 }
 
 static void test_errors(void) {
@@ -208,7 +219,8 @@ int main(void) {
   write_file("frame.yaml", frame_stub);
   test_good();
   test_errors();
-  const char *files[] = {"frame.yaml", "corner.yaml", "good.yaml", "bad.yaml", "off.yaml"};
+  const char *files[] = {"frame.yaml", "corner.yaml", "good.yaml", "bad.yaml", "off.yaml",
+                         "base.yaml"};
   for (size_t i = 0; i < sizeof files / sizeof files[0]; i++) {
     char path[512];
     snprintf(path, sizeof path, "%s/%s", dir, files[i]);
