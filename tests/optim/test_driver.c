@@ -9,6 +9,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "io/io.h"
 #include "optim/optim.h"
 #include "test_util.h"
 
@@ -309,6 +310,52 @@ static void test_all_algorithms(void) {
   KO_CHECK(strstr(ko_opt_result_text(NLOPT_MAXEVAL_REACHED), "maxeval") != NULL);
 }
 
+/* Allocation failure at every allocation of a driver run and of reading a
+ * problem file: KO_ERR_NOMEM, no crash (the sanitizer build checks leaks). */
+static void test_alloc_failures(void) {
+  double lo[2] = {-10, 0}, hi[2] = {10, 10}, x0[2] = {1.234, 5.678};
+  int saw_nomem = 0, saw_ok = 0;
+  for (long k = 1; k < 200 && !saw_ok; k++) {
+    ko_ctx ctx;
+    ko_ctx_init(&ctx);
+    ko_problem *p = make_problem("nlopt_tutorial", NLOPT_LN_COBYLA, 50, 2, lo, hi, x0);
+    ko_evaluator *ev = NULL;
+    if (ko_analytic_evaluator_create(p, &ev, &ctx)) { ko_problem_destroy(&p); continue; }
+    ctx.fail_alloc_after = k;
+    ctx.alloc_count = 0;
+    ko_opt_run_options opt = {0};
+    ko_opt_result r;
+    ko_status st = ko_opt_run_sub(p, ev, &opt, &r, &ctx);
+    KO_CHECK(st == KO_OK || st == KO_ERR_NOMEM);
+    if (st == KO_ERR_NOMEM) saw_nomem = 1;
+    if (st == KO_OK) {
+      saw_ok = 1;
+      KO_CHECK_CLOSE(r.best.objective, sqrt(8.0 / 27.0), 1e-4, 0);
+    }
+    ko_opt_result_free(&r);
+    ko_evaluator_destroy(&ev);
+    ko_problem_destroy(&p);
+  }
+  KO_CHECK(saw_nomem && saw_ok);
+  char path[1024];
+  saw_nomem = saw_ok = 0;
+  for (long k = 1; k < 2000 && !saw_ok; k++) {
+    ko_ctx ctx;
+    ko_ctx_init(&ctx);
+    ctx.fail_alloc_after = k;
+    ko_problem *p = NULL;
+    ko_status st =
+        ko_io_read_problem(ko_test_path("objectives/test-tutorial.yaml", path, sizeof path), &p,
+                           &ctx);
+    KO_CHECK(st == KO_OK || st == KO_ERR_NOMEM);
+    KO_CHECK((st == KO_OK) == (p != NULL));
+    if (st == KO_ERR_NOMEM) saw_nomem = 1;
+    if (st == KO_OK) saw_ok = 1;
+    ko_problem_destroy(&p);
+  }
+  KO_CHECK(saw_nomem && saw_ok);
+}
+
 static void test_sha256(void) {
   char h[65];
   ko_sha256_hex("abc", 3, h);
@@ -322,6 +369,7 @@ static void test_sha256(void) {
 
 int main(void) {
   test_sha256();
+  test_alloc_failures();
   test_all_algorithms();
   test_tutorial(NLOPT_LN_COBYLA, -1, 1e-6);
   test_tutorial(NLOPT_AUGLAG, NLOPT_LN_SBPLX, 1e-3);
