@@ -9,7 +9,7 @@
 
 #include "io/io.h"
 
-enum { KO_VTK_MODE_NAME = 24 };
+enum { KO_VTK_MODE_NAME = 32 }; /* "mode_" + up to 20 digits + NUL */
 
 ko_status ko_vtk_write_modes(const char *path, const ko_frame *f, const ko_modes *m,
                              ko_ctx *ctx) {
