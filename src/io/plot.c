@@ -262,6 +262,20 @@ ko_status ko_plot_write_png(const char *path, const ko_plot *panels, size_t n_pa
   if (!buf) return ctx->status;
 
   pthread_mutex_lock(&plot_lock);
+  /* Without the device PLplot would ask for one on stdin: check it is there. */
+  PLCHAR_VECTOR menus[128], devs[128];
+  PLCHAR_VECTOR *menu_p = menus, *dev_p = devs;
+  int n_dev = 128, have = 0;
+  plgFileDevs(&menu_p, &dev_p, &n_dev);
+  for (int i = 0; i < n_dev; i++)
+    if (devs[i] && !strcmp(devs[i], "pngcairo")) have = 1;
+  if (!have) {
+    pthread_mutex_unlock(&plot_lock);
+    ko_free(buf);
+    return ko_fail(ctx, KO_ERR_IO,
+                   "plot '%s': PLplot has no pngcairo device (install plplot-driver-cairo)",
+                   path);
+  }
   PLINT old_strm = 0, strm = 0;
   plgstrm(&old_strm);
   plmkstrm(&strm);
