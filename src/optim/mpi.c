@@ -7,6 +7,24 @@
 #ifdef KO_HAVE_MPI
 #include <mpi.h>
 
+#if defined(__SANITIZE_ADDRESS__)
+/* Open MPI's components (loaded with dlopen and unloaded at MPI_Finalize)
+ * keep allocations for the life of the process; LeakSanitizer would report
+ * them, from frames it can no longer name, in every MPI program.  The MPI
+ * calls below run with leak tracking off: only Open MPI's own allocations
+ * are left out, kartopt's are still checked. */
+#include <sanitizer/lsan_interface.h>
+#define KO_MPI_CALL(call)                                                      \
+  __extension__({                                                              \
+    __lsan_disable();                                                          \
+    int ko_rc_ = (call);                                                       \
+    __lsan_enable();                                                           \
+    ko_rc_;                                                                    \
+  })
+#else
+#define KO_MPI_CALL(call) (call)
+#endif
+
 int ko_mpi_available(void) { return 1; }
 
 ko_status ko_mpi_init(int *rank, int *size, ko_ctx *ctx) {
@@ -15,7 +33,7 @@ ko_status ko_mpi_init(int *rank, int *size, ko_ctx *ctx) {
   if (!flag) {
     int provided = 0;
     /* the sweep calls MPI only from the main thread, between thread pools */
-    if (MPI_Init_thread(NULL, NULL, MPI_THREAD_FUNNELED, &provided) != MPI_SUCCESS)
+    if (KO_MPI_CALL(MPI_Init_thread(NULL, NULL, MPI_THREAD_FUNNELED, &provided)) != MPI_SUCCESS)
       return ko_fail(ctx, KO_ERR_SOLVER, "MPI_Init failed");
   }
   MPI_Comm_rank(MPI_COMM_WORLD, rank);
@@ -27,17 +45,18 @@ void ko_mpi_finalize(void) {
   int init = 0, fin = 0;
   MPI_Initialized(&init);
   MPI_Finalized(&fin);
-  if (init && !fin) MPI_Finalize();
+  if (init && !fin) (void)KO_MPI_CALL(MPI_Finalize());
 }
 
 ko_status ko_mpi_barrier(ko_ctx *ctx) {
-  if (MPI_Barrier(MPI_COMM_WORLD) != MPI_SUCCESS)
+  if (KO_MPI_CALL(MPI_Barrier(MPI_COMM_WORLD)) != MPI_SUCCESS)
     return ko_fail(ctx, KO_ERR_SOLVER, "MPI_Barrier failed");
   return KO_OK;
 }
 
 ko_status ko_mpi_allreduce_sum(long *v, int n, ko_ctx *ctx) {
-  if (MPI_Allreduce(MPI_IN_PLACE, v, n, MPI_LONG, MPI_SUM, MPI_COMM_WORLD) != MPI_SUCCESS)
+  if (KO_MPI_CALL(MPI_Allreduce(MPI_IN_PLACE, v, n, MPI_LONG, MPI_SUM, MPI_COMM_WORLD)) !=
+      MPI_SUCCESS)
     return ko_fail(ctx, KO_ERR_SOLVER, "MPI_Allreduce failed");
   return KO_OK;
 }

@@ -9,7 +9,6 @@ kartopt=$1
 helper="$(dirname "$kartopt")/tests/optim_test_pareto_mpi"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-export ASAN_OPTIONS=${ASAN_OPTIONS:-}:detect_leaks=0
 "$helper" "$tmp/a.sqlite" "$tmp/b.sqlite" > "$tmp/helper.log" 2>&1 || { cat "$tmp/helper.log"; exit 1; }
 
 "$kartopt" pareto "$tmp/a.sqlite" --out "$tmp/out" --json > "$tmp/a.json"

@@ -8,37 +8,54 @@ set -euo pipefail
 kartopt=$1
 helper="$(dirname "$kartopt")/tests/optim_test_pareto_mpi"
 tmp=$(mktemp -d)
-trap 'kill -9 $pid 2>/dev/null || true; rm -rf "$tmp"' EXIT
-export ASAN_OPTIONS=${ASAN_OPTIONS:-}:detect_leaks=0
+trap '[ "$pid" != 0 ] && kill -9 $pid 2>/dev/null; rm -rf "$tmp"' EXIT
 pid=0
-count() { python3 -c "import sqlite3,sys; print(sqlite3.connect(sys.argv[1]).execute('select count(*) from evaluations').fetchone()[0])" "$1"; }
+# evaluations in a database (the sqlite3 shell when there is one: polling
+# through a python start-up per call is too slow for the loop below)
+if command -v sqlite3 >/dev/null 2>&1; then
+  count() { sqlite3 -readonly "$1" "select count(*) from evaluations" 2>/dev/null || echo 0; }
+else
+  count() { python3 -c "import sqlite3,sys; print(sqlite3.connect(sys.argv[1]).execute('select count(*) from evaluations').fetchone()[0])" "$1" 2>/dev/null || echo 0; }
+fi
 
-KO_TEST_DELAY_MS=3 "$helper" "$tmp/a.sqlite" "$tmp/b.sqlite" > "$tmp/run1.log" 2>&1 &
+KO_TEST_DELAY_MS=5 "$helper" "$tmp/a.sqlite" "$tmp/b.sqlite" > "$tmp/run1.log" 2>&1 &
 pid=$!
-# wait until the sweep has written a good part, then read it while it runs
-for i in $(seq 1 200); do
-  [ -f "$tmp/a.sqlite" ] && [ "$(count "$tmp/a.sqlite" 2>/dev/null || echo 0)" -ge 150 ] && break
-  sleep 0.1
+# wait until the sweep has written a good part, then kill it
+for i in $(seq 1 600); do
+  [ -f "$tmp/a.sqlite" ] && [ "$(count "$tmp/a.sqlite")" -ge 150 ] && break
+  kill -0 $pid 2>/dev/null || break
+  sleep 0.05
 done
-"$kartopt" pareto "$tmp/a.sqlite" --out "$tmp/live" --json > "$tmp/live.json"
-kill -9 $pid; wait $pid 2>/dev/null || true
+kill -9 $pid 2>/dev/null || true
+wait $pid 2>/dev/null || true
 n_killed=$(count "$tmp/a.sqlite")
 echo "killed after $n_killed evaluations"
 [ "$n_killed" -ge 150 ] || { echo "FAIL: too few evaluations before the kill"; exit 1; }
-grep -q "identical" "$tmp/run1.log" && { echo "FAIL: the sweep finished before the kill"; exit 1; }
+grep -q "MPI sweep on\|first database done" "$tmp/run1.log" &&
+  { echo "FAIL: the sweep of a.sqlite finished before the kill"; exit 1; }
 "$kartopt" pareto "$tmp/a.sqlite" --out "$tmp/killed" --json > "$tmp/killed.json"
+# resume in the background and read the front while it is being written
+rm -f "$tmp/b.sqlite" "$tmp/b.sqlite-wal" "$tmp/b.sqlite-shm"
+KO_TEST_DELAY_MS=5 "$helper" "$tmp/a.sqlite" "$tmp/b.sqlite" > "$tmp/run2.log" 2>&1 &
+pid=$!
+for i in $(seq 1 600); do
+  [ "$(count "$tmp/a.sqlite")" -ge $((n_killed + 100)) ] && break
+  kill -0 $pid 2>/dev/null || break
+  sleep 0.05
+done
+"$kartopt" pareto "$tmp/a.sqlite" --out "$tmp/live" --json > "$tmp/live.json"
 python3 - "$tmp" "$n_killed" <<'PY'
 import json, sys
 t, n = sys.argv[1], int(sys.argv[2])
 live, killed = json.load(open(f"{t}/live.json")), json.load(open(f"{t}/killed.json"))
-assert live["front_size"] >= 1 and killed["front_size"] >= live["front_size"] - 0
-assert killed["evaluations"] == n and live["evaluations"] <= n, (live["evaluations"], n)
-print("front of the running sweep:", live["front_size"], "designs of", live["evaluations"],
-      "evaluations; of the killed one:", killed["front_size"], "of", killed["evaluations"])
+assert killed["evaluations"] == n and killed["front_size"] >= 1, killed["evaluations"]
+assert live["evaluations"] >= n + 100 and live["front_size"] >= killed["front_size"]
+print("front of the killed sweep:", killed["front_size"], "designs of", killed["evaluations"],
+      "evaluations; while resuming:", live["front_size"], "of", live["evaluations"])
 PY
-# resume: the same sweep again; the helper compares it with a fresh sweep
-rm -f "$tmp/b.sqlite" "$tmp/b.sqlite-wal" "$tmp/b.sqlite-shm"
-"$helper" "$tmp/a.sqlite" "$tmp/b.sqlite" > "$tmp/run2.log" 2>&1 || { cat "$tmp/run2.log"; exit 1; }
+wait $pid || { cat "$tmp/run2.log"; echo "FAIL: resumed sweep"; exit 1; }
+pid=0
+# the resumed sweep against a fresh one (the helper compares them too)
 cat "$tmp/run2.log"
 grep -q "identical" "$tmp/run2.log" || grep -q "built without MPI" "$tmp/run2.log"
 "$kartopt" pareto "$tmp/a.sqlite" --out "$tmp/ra" --json > "$tmp/ra.json"

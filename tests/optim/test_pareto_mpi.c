@@ -16,11 +16,6 @@
 #include "optim/pareto.h"
 #include "test_util.h"
 
-/* Open MPI keeps its allocations for the process life: LeakSanitizer would
- * report them, so this program (only) runs without leak detection. */
-const char *__asan_default_options(void);
-const char *__asan_default_options(void) { return "detect_leaks=0"; }
-
 static ko_problem *zdt1(void) {
   ko_ctx ctx;
   ko_ctx_init(&ctx);
@@ -118,6 +113,7 @@ int main(int argc, char **argv) {
     if (!own) { /* still write the two databases (tests/cli/pareto_export.sh) */
       ko_ctx_init(&ctx);
       KO_CHECK_OK(sweep(p, dbm, 0, &r, &ctx), &ctx);
+      fprintf(stderr, "sweep of the first database done\n");
       KO_CHECK_OK(sweep(p, dbs, 0, &r, &ctx), &ctx);
     }
   } else {
