@@ -78,6 +78,7 @@ int main(int argc, char **argv) {
   printf("  condensation of the frame (once per candidate): %.2f ms\n", tcond * 1e3);
   ko_metrics met;
   double ts = time_run(sim, &sine, runs, &met);
+  const double iters = met.mean_loop_iterations;
   double per_s = ts / sine.duration_s;
   printf("  sine steer, full model:        %.3f ms per simulated second (%.2fx the 1 ms "
          "target), %.2f load iterations per evaluation, %.0f ns per step\n",
@@ -132,7 +133,8 @@ int main(int argc, char **argv) {
     printf("  kernels: load-transfer solve %.0f ns, Magic Formula tire %.0f ns (checksum %g)\n",
            tlt * 1e9, tt * 1e9, acc > 0 ? 1.0 : 0.0);
     printf("  one RK4 step = 4 evaluations x (%.2f loops x (solve + 4 tires)) = %.0f ns of "
-           "kernels by this count\n", 1.5, 4 * 1.5 * (tlt + 4 * tt) * 1e9);
+           "kernels, %.0f %% of the step on the sine\n", iters, 4 * iters * (tlt + 4 * tt) * 1e9,
+           100.0 * 4 * iters * (tlt + 4 * tt) / (ts / (double)(sine.duration_s / sine.sim.dt_s)));
     ko_load_transfer_destroy(&lt);
   }
   ko_sim_destroy(&sim);
