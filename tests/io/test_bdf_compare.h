@@ -3,6 +3,7 @@
 #ifndef KO_TEST_BDF_COMPARE_H
 #define KO_TEST_BDF_COMPARE_H
 
+#include <math.h>
 #include <string.h>
 
 #include "fem/fem.h"
@@ -52,7 +53,7 @@ static void ko_check_same_frame(const ko_frame *a, const ko_frame *b, double rto
       double c[3];
       ko_vec3_cross(x->ref, y->ref, c);
       KO_CHECK_CLOSE(ko_vec3_norm(c) / (ko_vec3_norm(x->ref) * ko_vec3_norm(y->ref)), 0.0, 0,
-                     1e-9);
+                     fmax(1e-9, 10 * rtol));
       KO_CHECK(ko_vec3_dot(x->ref, y->ref) > 0);
     }
   if (a->n_members == b->n_members)

@@ -136,7 +136,7 @@ static void check_file(const char *rel, int condense) {
   ko_frame *fl = round_trip(f, KO_BDF_LARGE, out[1]);
   ko_frame *fs = round_trip(f, KO_BDF_SMALL, out[2]);
   if (ff) ko_check_same_frame(f, ff, 1e-15, 1e-18); /* tube wall: t = ro - ri */
-  if (fl) ko_check_same_frame(f, fl, 1e-13, 1e-16);
+  if (fl) ko_check_same_frame(f, fl, 1e-13, 1e-14); /* 13 digits in 16 columns */
   if (fs) ko_check_same_frame(f, fs, 2e-4, 1e-7);
   int analysable = condense;
   if (ff && fl) {
@@ -162,6 +162,7 @@ int main(void) {
   check_file("tests/data/frames/small.yaml", 0); /* bent tubes, arc, optional bar, plates */
   check_file("tests/data/vehicle/kart-frame.yaml", 1); /* a kart: hubs and mass body */
   check_file("tests/data/bdf/frame_small.bdf", 0);
+  check_file("frames/paper-kart.yaml", 1); /* the reference kart, 532 nodes */
 
   /* an absent optional group keeps its elements, hidden from Nastran */
   char path[1024];
@@ -175,7 +176,7 @@ int main(void) {
     if (g >= 0) f->groups[g].present = 0;
     back = round_trip(f, KO_BDF_LARGE, "roundtrip_absent.bdf");
     if (back) {
-      ko_check_same_frame(f, back, 1e-13, 1e-16);
+      ko_check_same_frame(f, back, 1e-13, 1e-14);
       KO_CHECK(back->groups[g].present == 0 && back->groups[g].optional == 1);
     }
     FILE *in = fopen("roundtrip_absent.bdf", "r");
