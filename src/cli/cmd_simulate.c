@@ -129,7 +129,7 @@ static ko_status write_csv(const char *path, const ko_history *h, ko_ctx *ctx) {
     names[c] = cols[c].name;
     units[c] = cols[c].unit;
     for (size_t r = 0; r < h->n_rows; r++)
-      d[r * NCOLS + c] = h->data[r * KO_H_NCOLS + cols[c].ch] * cols[c].scale;
+      d[r * NCOLS + c] = h->data[r * KO_H_NCOLS + cols[c].ch] * cols[c].scale + 0.0; /* no -0 */
   }
   ko_status st = ko_csv_write(path, names, units, NCOLS, d, h->n_rows, ctx);
   ko_free(d);
