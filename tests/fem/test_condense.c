@@ -52,14 +52,21 @@ static ko_frame *outrigger_frame(double Lf, double Lr, double wf, double wr, int
   return f;
 }
 
-static void check_k_times_c(const ko_hub_compliance *hc) {
+/* K C = I entry by entry; with validate, the worst entry also goes into
+ * docs/validation.md against the same bound. */
+static void check_k_times_c(const ko_hub_compliance *hc, int validate) {
+  double worst = 0;
   for (int i = 0; i < 4; i++)
     for (int j = 0; j < 4; j++) {
       double s = 0;
       for (int k = 0; k < 4; k++) s += hc->K_N_per_m[i][k] * hc->C_m_per_N[k][j];
       KO_CHECK_CLOSE(s, i == j ? 1.0 : 0.0, 0, 1e-10);
       KO_CHECK(hc->C_m_per_N[i][j] == hc->C_m_per_N[j][i]);
+      worst = fmax(worst, fabs(s - (i == j ? 1.0 : 0.0)));
     }
+  if (validate)
+    KO_VALIDATE("fem", "condensed hub stiffness times compliance, worst |K C - I| entry", worst, 0,
+                0, 1e-10, "identity");
 }
 
 static void test_closed_form(void) {
@@ -79,20 +86,34 @@ static void test_closed_form(void) {
       if ((i < 2) == (j < 2))
         want = L[i] * L[i] * L[i] / (3 * E * p.Iy_m4) + L[i] / (G * p.Asz_m2) +
                y[i] * y[j] * L[i] / (G * p.J_m4);
-      KO_CHECK_CLOSE(hc.C_m_per_N[i][j], want, 1e-9, 1e-15);
+      if (i == 0 && j == 0)
+        KO_VALIDATE("fem", "outrigger tube hub compliance C_FL,FL (m/N)", hc.C_m_per_N[i][j], want,
+                    1e-9, 1e-15, "closed form L^3/(3EI) + L/(G As) + y^2 L/(G J)");
+      else if (i == 0 && j == 1)
+        KO_VALIDATE("fem", "outrigger tube hub compliance C_FL,FR (m/N)", hc.C_m_per_N[i][j], want,
+                    1e-9, 1e-15, "closed form L^3/(3EI) + L/(G As) + y_i y_j L/(G J)");
+      else if (i == 2 && j == 2)
+        KO_VALIDATE("fem", "outrigger tube hub compliance C_RL,RL (m/N)", hc.C_m_per_N[i][j], want,
+                    1e-9, 1e-15, "closed form L^3/(3EI) + L/(G As) + y^2 L/(G J)");
+      else
+        KO_CHECK_CLOSE(hc.C_m_per_N[i][j], want, 1e-9, 1e-15);
     }
-  check_k_times_c(&hc);
+  check_k_times_c(&hc, 1);
   /* torsional stiffness (front rolled, rear held): y^T C_f^-1 y = G J / Lf */
-  KO_CHECK_CLOSE(hc.torsional_stiffness_Nmm_per_deg, G * p.J_m4 / Lf / KO_MM * KO_DEG, 1e-9, 0);
+  KO_VALIDATE("fem", "outrigger tube torsional stiffness G J/Lf (N mm/deg)",
+              hc.torsional_stiffness_Nmm_per_deg, G * p.J_m4 / Lf / KO_MM * KO_DEG, 1e-9, 0,
+              "closed form (Roark 7th ed.)");
   /* twist: 1/(p^T C p) = G J / (Lf wf^2 + Lr wr^2) */
-  KO_CHECK_CLOSE(hc.twist_stiffness_N_per_m, G * p.J_m4 / (Lf * wf * wf + Lr * wr * wr), 1e-9, 0);
+  KO_VALIDATE("fem", "outrigger tube twist stiffness G J/(Lf wf^2 + Lr wr^2) (N/m)",
+              hc.twist_stiffness_N_per_m, G * p.J_m4 / (Lf * wf * wf + Lr * wr * wr), 1e-9, 0,
+              "closed form (Roark 7th ed.)");
   for (int i = 0; i < 4; i++) KO_CHECK_CLOSE(hc.wheel_rate_N_per_m[i], hc.K_N_per_m[i][i], 0, 0);
   ko_frame_destroy(&f);
 }
 
 /* Condensed C F equals the full model's hub displacements under the same
  * hub loads (body clamped), for random load combinations. */
-static void check_full_model(const ko_frame *f0, const ko_hub_compliance *hc) {
+static void check_full_model(const ko_frame *f0, const ko_hub_compliance *hc, int validate) {
   ko_ctx ctx;
   ko_ctx_init(&ctx);
   ko_frame *f = NULL;
@@ -120,14 +141,19 @@ static void check_full_model(const ko_frame *f0, const ko_hub_compliance *hc) {
     for (int i = 0; i < 4; i++) {
       double u = 0;
       for (int j = 0; j < 4; j++) u += hc->C_m_per_N[i][j] * F[j];
-      KO_CHECK_CLOSE(u, r->u_full[6 * f->hub[i] + 2], 1e-9, 1e-12 * umax);
+      if (validate && trial == 0 && i == 0)
+        KO_VALIDATE("fem", "outrigger tube FL hub z under random hub loads, C F vs full model (m)",
+                    u, r->u_full[6 * f->hub[i] + 2], 1e-9, 1e-12 * umax,
+                    "full static solve (same mesh)");
+      else
+        KO_CHECK_CLOSE(u, r->u_full[6 * f->hub[i] + 2], 1e-9, 1e-12 * umax);
     }
     ko_static_result_destroy(&r);
   }
   ko_frame_destroy(&f);
 }
 
-static void check_refactor(ko_frame *f, int group) {
+static void check_refactor(ko_frame *f, int group, int validate) {
   ko_ctx ctx;
   ko_ctx_init(&ctx);
   ko_condenser *c = NULL;
@@ -142,7 +168,12 @@ static void check_refactor(ko_frame *f, int group) {
   KO_CHECK_OK(ko_fem_condense(f, &b, &ctx), &ctx);
   for (int i = 0; i < 4; i++)
     for (int j = 0; j < 4; j++) {
-      KO_CHECK_CLOSE(a.C_m_per_N[i][j], b.C_m_per_N[i][j], 1e-12, 1e-18);
+      if (validate && i == 0 && j == 0)
+        KO_VALIDATE("fem", "hub compliance C_FL,FL after a section change, refactorised (m/N)",
+                    a.C_m_per_N[i][j], b.C_m_per_N[i][j], 1e-12, 1e-18,
+                    "condensation from scratch");
+      else
+        KO_CHECK_CLOSE(a.C_m_per_N[i][j], b.C_m_per_N[i][j], 1e-12, 1e-18);
       KO_CHECK_CLOSE(a.K_N_per_m[i][j], b.K_N_per_m[i][j], 1e-10, 1e-6);
     }
   KO_CHECK(fabs(a.C_m_per_N[0][0] - a0.C_m_per_N[0][0]) > 1e-3 * a0.C_m_per_N[0][0]);
@@ -159,8 +190,8 @@ static void test_outrigger_consistency(void) {
   ko_frame *f = outrigger_frame(0.6, 0.45, 0.96, 1.16, 5, &ctx);
   ko_hub_compliance hc;
   KO_CHECK_OK(ko_fem_condense(f, &hc, &ctx), &ctx);
-  check_full_model(f, &hc);
-  check_refactor(f, 0);
+  check_full_model(f, &hc, 1);
+  check_refactor(f, 0, 1);
   /* two hubs on one node: C is singular, reported as not SPD naming the hub */
   int fr = f->hub[KO_FR];
   f->hub[KO_FR] = f->hub[KO_FL];
@@ -215,13 +246,13 @@ static void test_small_frame(void) {
   for (size_t l = 0; l < f->n_links; l++)
     if (f->links[l].body) f->links[l].dofs = KO_DOF_ALL;
   KO_CHECK_OK(ko_fem_condense(f, &hc, &ctx), &ctx);
-  check_k_times_c(&hc);
+  check_k_times_c(&hc, 0);
   for (int i = 0; i < 4; i++) KO_CHECK(hc.C_m_per_N[i][i] > 0 && hc.wheel_rate_N_per_m[i] > 0);
   KO_CHECK(hc.twist_stiffness_N_per_m > 0 && hc.torsional_stiffness_Nmm_per_deg > 0);
-  check_full_model(f, &hc);
+  check_full_model(f, &hc, 0);
   int g = ko_frame_find_group(f, "main");
   KO_CHECK(g >= 0);
-  if (g >= 0) check_refactor(f, g);
+  if (g >= 0) check_refactor(f, g, 0);
   /* switching the optional bar on in the same condenser equals from scratch */
   int bar = ko_frame_find_group(f, "bar");
   if (bar >= 0) {

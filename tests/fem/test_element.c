@@ -61,31 +61,43 @@ static void test_closed_forms(void) {
   ko_section_props p;
   KO_CHECK_OK(ko_section_props_compute(&s, &p, &ctx), &ctx);
   double a[3] = {0, 0, 0}, b[3] = {L, 0, 0}, ref[3] = {0, 1, 0};
+  /* the 8-element mesh goes into docs/validation.md, the 1-element one is checked only */
+#define KO_MESH_CHECK(q, got, want, rtol, atol, src)                            \
+  do {                                                                          \
+    if (n == 8) KO_VALIDATE("fem", q, got, want, rtol, atol, src);              \
+    else KO_CHECK_CLOSE(got, want, rtol, atol);                                 \
+  } while (0)
   for (int n = 1; n <= 8; n *= 8) {
     ko_frame *f = straight(a, b, ref, n, od, t, &ctx);
     KO_CHECK(f != NULL);
     double u[6];
     /* axial: u = P L / (E A), exact for any mesh */
     KO_CHECK_OK(tip(f, (double[6]){P, 0, 0, 0, 0, 0}, u, &ctx), &ctx);
-    KO_CHECK_CLOSE(u[0], P * L / (E * p.A_m2), 1e-10, 0);
+    KO_MESH_CHECK("bar tip displacement P L/(E A), 8 elements (m)", u[0], P * L / (E * p.A_m2),
+                  1e-10, 0, "closed form (Hooke)");
     /* cantilever with shear: P L^3/(3 E I) + P L/(G As) (Timoshenko, exact
      * for a tip load with any mesh), rotation P L^2/(2 E I) */
     double want = P * L * L * L / (3 * E * p.Iz_m4) + P * L / (G * p.Asy_m2);
     KO_CHECK_OK(tip(f, (double[6]){0, P, 0, 0, 0, 0}, u, &ctx), &ctx);
-    KO_CHECK_CLOSE(u[1], want, 1e-10, 0);
-    KO_CHECK_CLOSE(u[5], P * L * L / (2 * E * p.Iz_m4), 1e-10, 0);
+    KO_MESH_CHECK("cantilever tip deflection P L^3/(3 E I) + P L/(G As), 8 elements (m)", u[1],
+                  want, 1e-10, 0, "Timoshenko & Gere 1961");
+    KO_MESH_CHECK("cantilever tip rotation P L^2/(2 E I), 8 elements (rad)", u[5],
+                  P * L * L / (2 * E * p.Iz_m4), 1e-10, 0, "Timoshenko & Gere 1961");
     KO_CHECK_OK(tip(f, (double[6]){0, 0, P, 0, 0, 0}, u, &ctx), &ctx);
     KO_CHECK_CLOSE(u[2], P * L * L * L / (3 * E * p.Iy_m4) + P * L / (G * p.Asz_m2), 1e-10, 0);
     KO_CHECK_CLOSE(u[4], -P * L * L / (2 * E * p.Iy_m4), 1e-10, 0);
     /* torsion: theta = T L / (G J) */
     KO_CHECK_OK(tip(f, (double[6]){0, 0, 0, Tq, 0, 0}, u, &ctx), &ctx);
-    KO_CHECK_CLOSE(u[3], Tq * L / (G * p.J_m4), 1e-10, 0);
+    KO_MESH_CHECK("tube twist T L/(G J), 8 elements (rad)", u[3], Tq * L / (G * p.J_m4), 1e-10, 0,
+                  "Roark 7th ed.");
     /* end moment: u = M L^2 / (2 E I), theta = M L / (E I) */
     KO_CHECK_OK(tip(f, (double[6]){0, 0, 0, 0, 0, Tq}, u, &ctx), &ctx);
-    KO_CHECK_CLOSE(u[1], Tq * L * L / (2 * E * p.Iz_m4), 1e-10, 0);
+    KO_MESH_CHECK("cantilever tip deflection under end moment M L^2/(2 E I), 8 elements (m)",
+                  u[1], Tq * L * L / (2 * E * p.Iz_m4), 1e-10, 0, "Timoshenko & Gere 1961");
     KO_CHECK_CLOSE(u[5], Tq * L / (E * p.Iz_m4), 1e-10, 0);
     ko_frame_destroy(&f);
   }
+#undef KO_MESH_CHECK
   /* without shear (Euler-Bernoulli: shear areas 0, phi = 0): P L^3 / (3 E I) */
   ko_beam bm = {.L_m = L, .E_Pa = E, .G_Pa = G, .rho_kg_per_m3 = RHO, .p = p};
   bm.p.Asy_m2 = bm.p.Asz_m2 = 0;
@@ -95,7 +107,9 @@ static void test_closed_forms(void) {
   /* clamp node 1: solve the 2x2 of (v2, rz2): K22 [v; th] = [P; 0] */
   double k11 = K[12 * 7 + 7], k12 = K[12 * 7 + 11], k22 = K[12 * 11 + 11];
   double det = k11 * k22 - k12 * k12;
-  KO_CHECK_CLOSE(P * k22 / det, P * L * L * L / (3 * E * p.Iz_m4), 1e-12, 0);
+  KO_VALIDATE("fem", "Euler-Bernoulli cantilever tip deflection P L^3/(3 E I), 1 element (m)",
+              P * k22 / det, P * L * L * L / (3 * E * p.Iz_m4), 1e-12, 0,
+              "Timoshenko & Gere 1961");
   /* shear share of a short stubby beam is significant: check phi formula */
   bm.p = p;
   bm.L_m = 0.05;
@@ -146,7 +160,16 @@ static void test_orientation(void) {
   rot(Q, u1 + 3, ur + 3);
   double scale = 0;
   for (int k = 0; k < 6; k++) scale = fmax(scale, fabs(ur[k]));
-  for (int k = 0; k < 6; k++) KO_CHECK_CLOSE(u2[k], ur[k], 1e-9, 1e-9 * scale);
+  int kbig = 0; /* the largest tip translation goes into docs/validation.md */
+  for (int k = 1; k < 3; k++)
+    if (fabs(ur[k]) > fabs(ur[kbig])) kbig = k;
+  for (int k = 0; k < 6; k++) {
+    if (k == kbig)
+      KO_VALIDATE("fem", "oblique cantilever largest tip translation vs rotated aligned one (m)",
+                  u2[k], ur[k], 1e-9, 1e-9 * scale, "orientation invariance (Rodrigues rotation)");
+    else
+      KO_CHECK_CLOSE(u2[k], ur[k], 1e-9, 1e-9 * scale);
+  }
   ko_frame_destroy(&f1);
   ko_frame_destroy(&f2);
   /* orientation vector parallel to the axis is an input error */
@@ -202,8 +225,15 @@ static void test_symmetry_rigid_mass(void) {
           q += u[i] * M[12 * i + j] * u[j];
           ql += u[i] * ML[12 * i + j] * u[j];
         }
-      KO_CHECK_CLOSE(q, mass, 1e-12, 0);
-      KO_CHECK_CLOSE(ql, mass, 1e-12, 0);
+      if (m == 0) {
+        KO_VALIDATE("fem", "consistent-mass rigid translation u^T M u vs rho A L (kg)", q, mass,
+                    1e-12, 0, "closed form rho A L");
+        KO_VALIDATE("fem", "lumped-mass rigid translation u^T M u vs rho A L (kg)", ql, mass,
+                    1e-12, 0, "closed form rho A L");
+      } else {
+        KO_CHECK_CLOSE(q, mass, 1e-12, 0);
+        KO_CHECK_CLOSE(ql, mass, 1e-12, 0);
+      }
     }
   }
   /* Euler-Bernoulli limit of the consistent mass: rho A L/420 [156 22L 54 -13L] */
@@ -214,7 +244,8 @@ static void test_symmetry_rigid_mass(void) {
   bm.p.Iz_m4 = bm.p.Iy_m4 = 0; /* no rotary inertia */
   double Ml[144], L = bm.L_m, c = RHO * bm.p.A_m2 * L / 420;
   ko_beam_mass_local(&bm, 0, Ml);
-  KO_CHECK_CLOSE(Ml[12 * 1 + 1], 156 * c, 1e-12, 0);
+  KO_VALIDATE("fem", "Euler-Bernoulli consistent mass M(v1,v1) vs 156 rho A L/420 (kg)",
+              Ml[12 * 1 + 1], 156 * c, 1e-12, 0, "Przemieniecki 1968");
   KO_CHECK_CLOSE(Ml[12 * 1 + 5], 22 * L * c, 1e-12, 0);
   KO_CHECK_CLOSE(Ml[12 * 1 + 7], 54 * c, 1e-12, 0);
   KO_CHECK_CLOSE(Ml[12 * 1 + 11], -13 * L * c, 1e-12, 0);
@@ -260,7 +291,9 @@ static void test_stress(void) {
   KO_CHECK_CLOSE(fabs(root.Mz_Nm[0]), L * fabs(Py), 1e-9, 0);
   KO_CHECK_CLOSE(hypot(tip.My_Nm[1], tip.Mz_Nm[1]), 0, 0, 1e-9 * L * V);
   double sig = Px / p.A_m2 + L * V * ro / p.Iy_m4, tau = Tq * ro / p.J_m4 + V / p.Asy_m2;
-  KO_CHECK_CLOSE(root.von_mises_Pa[0], sqrt(sig * sig + 3 * tau * tau), 1e-9, 0);
+  KO_VALIDATE("fem", "cantilever root von Mises stress, combined tip load (Pa)",
+              root.von_mises_Pa[0], sqrt(sig * sig + 3 * tau * tau), 1e-9, 0,
+              "beam theory sigma = N/A + M r/I, tau = T r/J + V/As");
   double sig1 = Px / p.A_m2;
   KO_CHECK_CLOSE(tip.von_mises_Pa[1], sqrt(sig1 * sig1 + 3 * tau * tau), 1e-9, 0);
   /* an absent group carries nothing */

@@ -82,9 +82,13 @@ static void test_portal(void) {
     double a = E * p.Iy_m4 / h, b = E * p.Iy_m4 / L;
     double want = H * h * h * (2 * a + 3 * b) / (12 * a * (a + 6 * b));
     /* axial and shear strain of the 50 mm bars change it by < 0.3 % */
-    for (int c = 0; c < 4; c++) KO_CHECK_CLOSE(r->u_full[6 * top[c]], want, 3e-3, 0);
+    KO_VALIDATE("fem", "table frame sway of a loaded top corner (m)", r->u_full[6 * top[0]], want,
+                3e-3, 0, "slope-deflection (Timoshenko & Young 1965)");
+    for (int c = 1; c < 4; c++) KO_CHECK_CLOSE(r->u_full[6 * top[c]], want, 3e-3, 0);
     /* reactions balance the loads to round-off, in force and moment */
-    for (int d = 0; d < 3; d++)
+    KO_VALIDATE("fem", "table frame sum of x reactions vs minus applied load (N)",
+                r->reaction_sum_N[0], -r->load_sum_N[0], 0, 1e-9 * 2 * H, "statics");
+    for (int d = 1; d < 3; d++)
       KO_CHECK_CLOSE(r->reaction_sum_N[d], -r->load_sum_N[d], 0, 1e-9 * 2 * H);
     double mom = 0; /* moment about the y axis through the origin */
     for (int c = 0; c < 4; c++) {
@@ -92,11 +96,14 @@ static void test_portal(void) {
       mom += x[2] * rc[0] - x[0] * rc[2] + rc[4];
     }
     mom += 2 * h * H; /* loads at z = h */
-    KO_CHECK_CLOSE(mom, 0, 0, 1e-9 * H * h);
+    KO_VALIDATE("fem", "table frame moment of reactions and loads about y (N m)", mom, 0, 0,
+                1e-9 * H * h, "statics");
     /* column base moment of the same slope-deflection solution */
     double th = 3 * a * want / (h * (2 * a + 3 * b));
     double m_base = 2 * a * (th - 3 * want / h);
-    KO_CHECK_CLOSE(fabs(r->reaction_full[6 * base[0] + 4]), fabs(m_base), 1e-2, 0);
+    KO_VALIDATE("fem", "table frame column base moment (N m)",
+                fabs(r->reaction_full[6 * base[0] + 4]), fabs(m_base), 1e-2, 0,
+                "slope-deflection (Timoshenko & Young 1965)");
     KO_CHECK(r->max_von_mises_Pa > 0 && r->max_von_mises_element >= 0);
   }
   ko_static_result_destroy(&r);
@@ -117,7 +124,8 @@ static void test_portal(void) {
   f2[6 * top[3] + 5] = 1;
   KO_CHECK_OK(ko_fem_solve(fem, f1, u1, &ctx), &ctx);
   KO_CHECK_OK(ko_fem_solve(fem, f2, u2, &ctx), &ctx);
-  KO_CHECK_CLOSE(u1[6 * top[3] + 5], u2[6 * top[1] + 1], 1e-10, 0);
+  KO_VALIDATE("fem", "table frame cross flexibility u_i(F_j) vs u_j(F_i) (m/N)",
+              u1[6 * top[3] + 5], u2[6 * top[1] + 1], 1e-10, 0, "Maxwell-Betti reciprocity");
   /* supernodal factorisation gives the same displacements */
   ko_fem *fs = NULL;
   ko_fem_options os = o;
@@ -180,7 +188,9 @@ static void test_arc(void) {
     double err = fabs(dz - want) / want;
     KO_CHECK(err < prev_err); /* converges monotonically */
     if (n >= 16) KO_CHECK(err < 4e-3);
-    if (n == 64) KO_CHECK_CLOSE(dz, want, 3e-4, 0);
+    if (n == 64)
+      KO_VALIDATE("fem", "quarter-circle cantilever out-of-plane tip deflection, 64 elements (m)",
+                  dz, want, 3e-4, 0, "Castigliano");
     prev_err = err;
   }
 }
@@ -250,7 +260,8 @@ static void test_rigid_links(void) {
   if (r) {
     double want = P * L * L * L / (3 * E * p.Iy_m4) + P * L / (G * p.Asz_m2) +
                   P * a * a * L / (G * p.J_m4);
-    KO_CHECK_CLOSE(r->u_full[6 * arm + 2], want, 1e-10, 0);
+    KO_VALIDATE("fem", "cantilever with rigid offset arm, deflection at the arm end (m)",
+                r->u_full[6 * arm + 2], want, 1e-10, 0, "Timoshenko & Gere 1961 + T a L/(G J)");
     KO_CHECK_CLOSE(r->reaction_full[6 * b0 + 3], -P * a, 1e-10, 0); /* torque at the root */
     KO_CHECK_CLOSE(r->reaction_full[6 * b0 + 4], P * L, 1e-10, 0);
     /* supporting a dependent DOF is an input error naming the link */
@@ -455,7 +466,11 @@ static void test_mass_assembly(void) {
           int ui = ko_fem_free_dof(fem, i) % 6 == 0, uj = ko_fem_free_dof(fem, j) % 6 == 0;
           if (ui && uj) q += (i == j ? 1.0 : 2.0) * Mx[k]; /* upper triangle stored */
         }
-      KO_CHECK_CLOSE(q, want, 1e-11, 0);
+      if (!bare && !lumped)
+        KO_VALIDATE("fem", "assembled consistent mass u^T M u, rigid x translation (kg)", q, want,
+                    1e-11, 0, "tube masses + lumped masses");
+      else
+        KO_CHECK_CLOSE(q, want, 1e-11, 0);
       ko_fem_destroy(&fem);
     }
   free(gm);
