@@ -82,13 +82,18 @@ int main(void) {
    * theta = acos(5/13), tangent length T = R tan(theta/2) = 66.667 mm. */
   double R = 0.1, leg = sqrt(0.2 * 0.2 + 0.3 * 0.3), th = acos(5.0 / 13.0);
   double T = R * tan(th / 2);
-  KO_CHECK_CLOSE(T, 0.2 / 3.0, 1e-12, 0);
+  KO_VALIDATE("io", "bend tangent length R tan(theta/2) vs hand figure 200/3 mm (m)", T, 0.2 / 3.0,
+              1e-12, 0, "hand calculation");
   const ko_member *front = member(f, "front");
   /* 3 straight elements, 5 chords of the arc, 3 straight */
   double want_front = 2 * (leg - T) + 5 * 2 * R * sin(th / 10);
-  KO_CHECK_CLOSE(member_length(f, front), want_front, 1e-12, 0);
+  KO_VALIDATE("io", "bent front tube meshed length, 5 chords on the arc (m)",
+              member_length(f, front), want_front, 1e-12, 0,
+              "closed form 2 (leg - R tan(theta/2)) + 10 R sin(theta/10)");
   /* half-circle arc, 12 chords */
-  KO_CHECK_CLOSE(member_length(f, member(f, "loop")), 12 * 2 * 0.1 * sin(KO_PI / 24), 1e-12, 0);
+  KO_VALIDATE("io", "half-circle loop meshed length, 12 chords (m)",
+              member_length(f, member(f, "loop")), 12 * 2 * 0.1 * sin(KO_PI / 24), 1e-12, 0,
+              "closed form 24 R sin(pi/24)");
   /* every arc node lies on the circle of radius 100 mm centred at (-200, 200) */
   const ko_member *loop = member(f, "loop");
   for (size_t e = loop->first_element; e < loop->first_element + loop->n_elements; e++) {
@@ -102,13 +107,18 @@ int main(void) {
   int g_main = ko_frame_find_group(f, "main"), g_axle = ko_frame_find_group(f, "axle");
   int g_bar = ko_frame_find_group(f, "bar"), g_plate = ko_frame_find_group(f, "plate");
   double L_main = want_front + 1.0 + 1.0 + 0.6 + 12 * 2 * 0.1 * sin(KO_PI / 24);
-  KO_CHECK_CLOSE(gm[g_main], tube_area(0.030, 0.002) * L_main * 7850, 1e-12, 0);
-  KO_CHECK_CLOSE(gm[g_axle], tube_area(0.040, 0.003) * 0.8 * 7850, 1e-12, 0);
-  KO_CHECK_CLOSE(gm[g_bar], KO_PI * 0.01 * 0.01 * 0.6 * 2700, 1e-12, 0);
-  KO_CHECK_CLOSE(gm[g_plate], 0.040 * 0.005 * 0.1 * 7850, 1e-12, 0);
+  KO_VALIDATE("io", "group mass, main tubes 30x2 steel (kg)", gm[g_main],
+              tube_area(0.030, 0.002) * L_main * 7850, 1e-12, 0, "A L rho");
+  KO_VALIDATE("io", "group mass, axle tube 40x3 steel (kg)", gm[g_axle],
+              tube_area(0.040, 0.003) * 0.8 * 7850, 1e-12, 0, "A L rho");
+  KO_VALIDATE("io", "group mass, round aluminium bar 20 mm (kg)", gm[g_bar],
+              KO_PI * 0.01 * 0.01 * 0.6 * 2700, 1e-12, 0, "A L rho");
+  KO_VALIDATE("io", "group mass, steel plate 40x5 (kg)", gm[g_plate], 0.040 * 0.005 * 0.1 * 7850,
+              1e-12, 0, "A L rho");
   KO_CHECK_CLOSE(total, gm[0] + gm[1] + gm[2] + gm[3], 1e-14, 0);
   /* hand figure for the axle: 348.72 mm^2 x 800 mm x 7850 kg/m^3 = 2.18994 kg */
-  KO_CHECK_CLOSE(gm[g_axle], 2.18994, 1e-5, 0);
+  KO_VALIDATE("io", "group mass, axle tube vs hand figure (kg)", gm[g_axle], 2.18994, 1e-5, 0,
+              "hand calculation 348.72 mm^2 x 800 mm x 7850 kg/m^3");
 
   /* Materials: alu with G = E / (2 (1 + nu)); default steel. */
   int alu = ko_frame_find_material(f, "alu"), steel = ko_frame_find_material(f, "steel");
@@ -149,8 +159,12 @@ int main(void) {
   KO_CHECK_OK(ko_io_read_frame_opts(path, &opt, &fine, &ctx), &ctx);
   if (fine) {
     KO_CHECK(member(fine, "axle")->n_elements == 800);
-    KO_CHECK_CLOSE(member_length(fine, member(fine, "loop")), KO_PI * 0.1, 1e-5, 0);
-    KO_CHECK_CLOSE(member_length(fine, member(fine, "front")), 2 * (leg - T) + R * th, 1e-5, 0);
+    KO_VALIDATE("io", "half-circle loop meshed length at 10 mm elements vs arc pi R (m)",
+                member_length(fine, member(fine, "loop")), KO_PI * 0.1, 1e-5, 0,
+                "analytic arc length R theta");
+    KO_VALIDATE("io", "bent front tube length at 10 mm elements vs tangents + arc R theta (m)",
+                member_length(fine, member(fine, "front")), 2 * (leg - T) + R * th, 1e-5, 0,
+                "analytic arc length R theta");
   }
   ko_frame_destroy(&fine);
 
