@@ -61,15 +61,27 @@ static void test_rigid_closed_form(void) {
      * statics, lateral transfer split by the axles' roll stiffness k t^2 */
     double front = (m * g * b - m * ax * h) / L, rear = (m * g * a + m * ax * h) / L;
     double dF = m * ay * h / tf * Rf, dR = m * ay * h / tr * Rr;
-    KO_CHECK_CLOSE(w.Fz_N[KO_FL], front / 2 - dF, 1e-9, 0);
+    if (c == 4) { /* combined a_x and a_y: into docs/validation.md */
+      KO_VALIDATE("vehicle", "rigid chassis FL wheel load at a_x 0.2 g, a_y -0.6 g (N)",
+                  w.Fz_N[KO_FL], front / 2 - dF, 1e-9, 0, "closed form four springs, rigid body");
+      KO_VALIDATE("vehicle", "rigid chassis RL wheel load at a_x 0.2 g, a_y -0.6 g (N)",
+                  w.Fz_N[KO_RL], rear / 2 - dR, 1e-9, 0, "closed form four springs, rigid body");
+    } else {
+      KO_CHECK_CLOSE(w.Fz_N[KO_FL], front / 2 - dF, 1e-9, 0);
+      KO_CHECK_CLOSE(w.Fz_N[KO_RL], rear / 2 - dR, 1e-9, 0);
+    }
     KO_CHECK_CLOSE(w.Fz_N[KO_FR], front / 2 + dF, 1e-9, 0);
-    KO_CHECK_CLOSE(w.Fz_N[KO_RL], rear / 2 - dR, 1e-9, 0);
     KO_CHECK_CLOSE(w.Fz_N[KO_RR], rear / 2 + dR, 1e-9, 0);
     KO_CHECK(w.contact == 0xfu);
     /* body motion: roll phi = m a_y h / sum(k y^2); heave and pitch from the
      * spring deflections F_i = -k_i (w + phi y_i - theta x_i) */
     double sky2 = 2 * kf * (tf / 2) * (tf / 2) + 2 * kr * (tr / 2) * (tr / 2);
-    KO_CHECK_CLOSE(w.roll_rad, m * ay * h / sky2, 1e-9, 1e-15);
+    if (c == 4)
+      KO_VALIDATE("vehicle", "rigid chassis roll angle m a_y h / sum(k y^2) at a_y -0.6 g (rad)",
+                  w.roll_rad, m * ay * h / sky2, 1e-9, 1e-15,
+                  "closed form four springs, rigid body");
+    else
+      KO_CHECK_CLOSE(w.roll_rad, m * ay * h / sky2, 1e-9, 1e-15);
     double zf = -front / (2 * kf), zr = -rear / (2 * kr); /* axle-centre deflections */
     KO_CHECK_CLOSE(w.pitch_rad, -(zf - zr) / L, 1e-9, 1e-15);
     KO_CHECK_CLOSE(w.heave_m, zf + (zr - zf) * a / L, 1e-9, 1e-15);
@@ -94,7 +106,8 @@ static void test_statics_flexible(void) {
   KO_CHECK_OK(ko_load_transfer_solve(lt, 0, 0, NULL, &w, &ctx), &ctx);
   double m = v.mass_kg;
   /* axle loads from the CG position, whatever the compliance */
-  KO_CHECK_CLOSE(w.Fz_N[0] + w.Fz_N[1], m * g * 0.47 / 1.095, 1e-12, 0);
+  KO_VALIDATE("vehicle", "static front axle load, flexible chassis (N)", w.Fz_N[0] + w.Fz_N[1],
+              m * g * 0.47 / 1.095, 1e-12, 0, "statics m g b/L");
   KO_CHECK_CLOSE(w.Fz_N[2] + w.Fz_N[3], m * g * 0.625 / 1.095, 1e-12, 0);
   /* symmetric kart and compliance: equal sides */
   KO_CHECK_CLOSE(w.Fz_N[0], w.Fz_N[1], 1e-12, 0);
@@ -107,7 +120,8 @@ static void test_statics_flexible(void) {
   KO_CHECK_OK(ko_load_transfer_solve(lt, 0, 0, NULL, &w, &ctx), &ctx);
   double my = 0;
   for (int i = 0; i < 4; i++) my += (v.hub_xy_m[i][1] - 0.05) * w.Fz_N[i];
-  KO_CHECK_CLOSE(my, 0.0, 0, 1e-9 * m * g);
+  KO_VALIDATE("vehicle", "static lateral moment of wheel loads, CG 50 mm left (N m)", my, 0.0, 0,
+              1e-9 * m * g, "statics");
   KO_CHECK(w.Fz_N[0] > w.Fz_N[1] && w.Fz_N[2] > w.Fz_N[3]);
   ko_load_transfer_destroy(&lt);
 }
@@ -212,7 +226,12 @@ static void test_inner_rear_lift(void) {
     double Mc[3][3];
     memcpy(Mc, M, sizeof M);
     for (int r = 0; r < 3; r++) Mc[r][c] = rhs[r];
-    KO_CHECK_CLOSE(w.Fz_N[S[c]], det3(Mc) / D, 1e-10, 0);
+    static const char *const q[3] = {
+        "inner rear lifted at 1.6 g: FL wheel load (N)",
+        "inner rear lifted at 1.6 g: FR wheel load (N)",
+        "inner rear lifted at 1.6 g: RR wheel load (N)"};
+    KO_VALIDATE("vehicle", q[c], w.Fz_N[S[c]], det3(Mc) / D, 1e-10, 0,
+                "three-wheel statics by Cramer's rule");
   }
   KO_CHECK(w.Fz_N[KO_RL] == 0);
   check_solution(&v, CC(C), k, ax, ay, s, &w);

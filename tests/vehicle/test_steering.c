@@ -47,7 +47,11 @@ static void test_fourbar(void) {
                             (D0[0] - B[0]) * (D[0] - B[0]) + (D0[1] - B[1]) * (D[1] - B[1]));
         double w[2];
         KO_CHECK_OK(ko_steering_wheel_angles(&s, th, w, &ctx), &ctx);
-        KO_CHECK_CLOSE(w[side], want, 1e-9, 1e-12);
+        if (side == 0 && dir == 1 && step == 400)
+          KO_VALIDATE("vehicle", "four-bar left wheel angle at 40 deg of steering column (rad)",
+                      w[side], want, 1e-9, 1e-12, "independent circle intersection");
+        else
+          KO_CHECK_CLOSE(w[side], want, 1e-9, 1e-12);
       }
     }
   }
@@ -89,13 +93,16 @@ static void test_reference(void) {
   double L = 1.0, trk = fabs(s.kingpin_xy_m[0][1] - s.kingpin_xy_m[1][1]);
   double dout = 0.2, din = atan(1.0 / (1.0 / tan(dout) - trk / L));
   double pair[2] = {din, dout};
-  KO_CHECK_CLOSE(ko_steering_ackermann_percent(&s, L, pair), 100.0, 1e-12, 0);
+  KO_VALIDATE("vehicle", "Ackermann percentage of an exact Ackermann pair (%)",
+              ko_steering_ackermann_percent(&s, L, pair), 100.0, 1e-12, 0,
+              "Ackermann geometry cot(d_out) - cot(d_in) = track/L");
   double par[2] = {-0.2, -0.2};
   KO_CHECK_CLOSE(ko_steering_ackermann_percent(&s, L, par), 0.0, 0, 1e-12);
   /* Lot & Dal Bianco 2016: front jacking about 0.058 m per rad */
   double d[2] = {1e-6, 1e-6}, dz[2];
   ko_steering_hub_heights(&s, d, dz);
-  KO_CHECK_CLOSE(-dz[0] / 1e-6, 0.058, 0.05, 0);
+  KO_VALIDATE("vehicle", "reference linkage front jacking per rad of wheel steer (m/rad)",
+              -dz[0] / 1e-6, 0.058, 0.05, 0, "Lot & Dal Bianco 2016");
   KO_CHECK_CLOSE(dz[1] / 1e-6, 0.058, 0.05, 0);
 }
 
@@ -144,10 +151,20 @@ static void test_hub_heights(void) {
           mat_mul(M, Tt, M);
           double r0[3] = {0, sy * 0.15, 0};
           double z = M[2][0] * r0[0] + M[2][1] * r0[1] + M[2][2] * r0[2];
-          KO_CHECK_CLOSE(dz[side], z, 1e-12, 1e-15);
+          if (ic == 1 && ik == 1 && side == 0 && fabs(d - 0.3) < 1e-9)
+            KO_VALIDATE("vehicle",
+                        "left hub height change, caster 14 deg, KPI 8 deg, 0.3 rad steer (m)",
+                        dz[side], z, 1e-12, 1e-15, "rotation matrices T Rz(delta) T^T");
+          else
+            KO_CHECK_CLOSE(dz[side], z, 1e-12, 1e-15);
         }
         if (s.kpi_rad == 0) { /* exactly -l sin(caster) sin(delta), left */
-          KO_CHECK_CLOSE(dz[0], -0.15 * sin(s.caster_rad) * sin(d), 1e-12, 1e-15);
+          if (ic == 1 && fabs(d - 0.3) < 1e-9)
+            KO_VALIDATE("vehicle", "left hub height change, caster 14 deg, no KPI, 0.3 rad steer (m)",
+                        dz[0], -0.15 * sin(s.caster_rad) * sin(d), 1e-12, 1e-15,
+                        "closed form -l sin(caster) sin(delta)");
+          else
+            KO_CHECK_CLOSE(dz[0], -0.15 * sin(s.caster_rad) * sin(d), 1e-12, 1e-15);
         }
       }
     }

@@ -18,6 +18,14 @@ static double fx_of(const ko_tire *t, double fz, double a, double k) {
   return fx;
 }
 
+/* The front tire at 330 N goes into docs/validation.md, the other tire and
+ * loads are checked only. */
+#define KO_TIRE_CHECK(q, got, want, rtol, atol, src)                            \
+  do {                                                                          \
+    if (!rear && i == 1) KO_VALIDATE("vehicle", q, got, want, rtol, atol, src); \
+    else KO_CHECK_CLOSE(got, want, rtol, atol);                                 \
+  } while (0)
+
 static void test_magic(void) {
   for (int rear = 0; rear < 2; rear++) {
     ko_tire t;
@@ -31,36 +39,47 @@ static void test_magic(void) {
       double Ky = (rear ? 37.6 : 34.1) * fz0p * sin(2.0 * atan(fz / (1.6 * fz0p)));
       double h = 1e-6;
       double dfy = (fy_of(&t, fz, h, 0) - fy_of(&t, fz, -h, 0)) / (2 * h);
-      KO_CHECK_CLOSE(dfy, -Ky, 1e-6, 0);
+      KO_TIRE_CHECK("Magic Formula front tire cornering stiffness at 330 N (N/rad)", dfy, -Ky, 1e-6,
+                    0, "Pacejka 2012, K_ya = pKy1 Fz0' sin(pKy4 atan(Fz/(pKy2 Fz0')))");
       /* peak lateral force = Dy = pDy1 Fz (C > 1, so the curve has a peak) */
       double peak = 0, apeak = 0;
       for (double a = 0; a < 0.5; a += 1e-5) {
         double f = -fy_of(&t, fz, a, 0);
         if (f > peak) { peak = f; apeak = a; }
       }
-      KO_CHECK_CLOSE(peak, 1.5 * fz, 1e-7, 0);
+      KO_TIRE_CHECK("Magic Formula front tire peak lateral force at 330 N (N)", peak, 1.5 * fz, 1e-7,
+                    0, "Pacejka 2012, D_y = mu_y Fz");
       /* peak at C atan(B a - E (B a - atan(B a))) = pi/2 */
       double C = rear ? 2.3 : 2.13, E = rear ? 0.9 : 0.8, B = Ky / (C * 1.5 * fz);
       double x = B * apeak;
-      KO_CHECK_CLOSE(C * atan(x - E * (x - atan(x))), KO_PI / 2, 1e-3, 0);
+      KO_TIRE_CHECK("Magic Formula front tire C atan(B a - E (B a - atan B a)) at the peak (rad)",
+                    C * atan(x - E * (x - atan(x))), KO_PI / 2, 1e-3, 0,
+                    "Pacejka 2012, peak where the sine argument is pi/2");
       /* longitudinal slip stiffness Kx = Fz (pKx1 + pKx2 dfz) exp(pKx3 dfz) */
       double dfz = (fz - fz0p) / fz0p;
       double Kx = fz * (20.0 + 1.0 * dfz) * exp(-0.5 * dfz);
       double dfx = (fx_of(&t, fz, 0, h) - fx_of(&t, fz, 0, -h)) / (2 * h);
-      KO_CHECK_CLOSE(dfx, Kx, 1e-6, 0);
+      KO_TIRE_CHECK("Magic Formula front tire slip stiffness at 330 N (N)", dfx, Kx, 1e-6, 0,
+                    "Pacejka 2012, K_xk = Fz (pKx1 + pKx2 dfz) exp(pKx3 dfz)");
       /* peak longitudinal force Dx = pDx1 Fz */
       double pk = 0;
       for (double k = 0; k < 1.0; k += 1e-5) pk = fmax(pk, fx_of(&t, fz, 0, k));
-      KO_CHECK_CLOSE(pk, 0.9 * fz, 1e-7, 0);
+      KO_TIRE_CHECK("Magic Formula front tire peak longitudinal force at 330 N (N)", pk, 0.9 * fz,
+                    1e-7, 0, "Pacejka 2012, D_x = mu_x Fz");
       /* a point evaluated from the formula by hand: alpha = 3 deg */
       double a = 3 * KO_DEG, Ba = B * a;
       double want = -1.5 * fz * sin(C * atan(Ba - E * (Ba - atan(Ba))));
-      KO_CHECK_CLOSE(fy_of(&t, fz, a, 0), want, 1e-12, 0);
+      KO_TIRE_CHECK("Magic Formula front tire Fy at 3 deg slip, 330 N (N)", fy_of(&t, fz, a, 0), want,
+                    1e-12, 0, "Pacejka 2012 eq. 4.E19");
       /* combined slip weights G_yk = cos(rCy1 atan(rBy1 k)), G_xa = cos(rCx1 atan(rBx1 a)) */
       double k = 0.05;
-      KO_CHECK_CLOSE(fy_of(&t, fz, a, k), want * cos(0.6 * atan(12.0 * k)), 1e-12, 0);
+      KO_TIRE_CHECK("Magic Formula front tire combined Fy at 3 deg and 5 % slip, 330 N (N)",
+                    fy_of(&t, fz, a, k), want * cos(0.6 * atan(12.0 * k)), 1e-12, 0,
+                    "Pacejka 2012, G_yk = cos(rCy1 atan(rBy1 k))");
       double fxk = fx_of(&t, fz, 0, k);
-      KO_CHECK_CLOSE(fx_of(&t, fz, a, k), fxk * cos(1.0 * atan(14.0 * a)), 1e-12, 0);
+      KO_TIRE_CHECK("Magic Formula front tire combined Fx at 3 deg and 5 % slip, 330 N (N)",
+                    fx_of(&t, fz, a, k), fxk * cos(1.0 * atan(14.0 * a)), 1e-12, 0,
+                    "Pacejka 2012, G_xa = cos(rCx1 atan(rBx1 a))");
       /* odd symmetry */
       for (double s = -0.3; s <= 0.3; s += 0.05) {
         KO_CHECK_CLOSE(fy_of(&t, fz, -s, 0.02), -fy_of(&t, fz, s, 0.02), 1e-13, 1e-12);
@@ -69,6 +88,7 @@ static void test_magic(void) {
     }
   }
 }
+#undef KO_TIRE_CHECK
 
 static void test_zero_load(void) {
   ko_tire t;
@@ -117,7 +137,9 @@ static void test_bilinear(void) {
   double fx, fy;
   ko_tire_forces(&t, 400, 0.1, 0.2, &fx, &fy);
   double fxm = 400.0, fym = 30.0 * 400 * 0.05;
-  KO_CHECK_CLOSE((fx / fxm) * (fx / fxm) + (fy / fym) * (fy / fym), 1.0, 1e-12, 0);
+  KO_VALIDATE("vehicle", "bilinear tire both saturated, (Fx/Fx_max)^2 + (Fy/Fy_max)^2",
+              (fx / fxm) * (fx / fxm) + (fy / fym) * (fy / fym), 1.0, 1e-12, 0,
+              "friction ellipse");
   KO_CHECK_CLOSE(fx / fy, 400.0 / -600.0, 1e-12, 0); /* direction kept */
   /* inside the ellipse: untouched */
   ko_tire_forces(&t, 400, 0.01, 0.01, &fx, &fy);
@@ -136,7 +158,8 @@ static void test_radial(void) {
   t.table_pressure_Pa[1] = 0.6e5; t.table_k_N_per_m[1] = 50e3;
   t.table_pressure_Pa[2] = 1.0e5; t.table_k_N_per_m[2] = 70e3;
   t.pressure_Pa = 0.5e5;
-  KO_CHECK_CLOSE(ko_tire_radial_stiffness(&t, 0), 45e3, 1e-14, 0);
+  KO_VALIDATE("vehicle", "tire radial stiffness between table pressures (N/m)",
+              ko_tire_radial_stiffness(&t, 0), 45e3, 1e-14, 0, "linear interpolation by hand");
   t.pressure_Pa = 0.9e5;
   KO_CHECK_CLOSE(ko_tire_radial_stiffness(&t, 0), 65e3, 1e-14, 0);
   t.pressure_Pa = 0.6e5;
