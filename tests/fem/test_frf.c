@@ -28,17 +28,27 @@ static void test_sdof(void) {
   for (int i = 0; i < NF; i++) {
     double w = 2 * KO_PI * f[i];
     double complex a = -w * w / (k - m * w * w + I * c * w);
-    KO_CHECK_CLOSE(re[i], creal(a), 1e-12, 1e-15);
-    KO_CHECK_CLOSE(im[i], cimag(a), 1e-12, 1e-15);
+    if (i == 150) { /* 1.5 f_n */
+      KO_VALIDATE("fem", "SDOF accelerance at 1.5 f_n, real part (1/kg)", re[i], creal(a), 1e-12,
+                  1e-15, "closed form -w^2/(k - m w^2 + i c w)");
+      KO_VALIDATE("fem", "SDOF accelerance at 1.5 f_n, imaginary part (1/kg)", im[i], cimag(a),
+                  1e-12, 1e-15, "closed form -w^2/(k - m w^2 + i c w)");
+    } else {
+      KO_CHECK_CLOSE(re[i], creal(a), 1e-12, 1e-15);
+      KO_CHECK_CLOSE(im[i], cimag(a), 1e-12, 1e-15);
+    }
   }
   /* at resonance: |A| = 1/(2 zeta m), phase +90 deg (acceleration leads force
    * by 90 deg at resonance for this sign convention: A = i/(2 zeta m)) */
-  KO_CHECK_CLOSE(hypot(re[100], im[100]), 1 / (2 * zeta * m), 1e-12, 0);
-  KO_CHECK_CLOSE(atan2(im[100], re[100]) / KO_DEG, 90.0, 0, 1e-9);
+  KO_VALIDATE("fem", "SDOF accelerance magnitude at resonance (1/kg)", hypot(re[100], im[100]),
+              1 / (2 * zeta * m), 1e-12, 0, "closed form 1/(2 zeta m)");
+  KO_VALIDATE("fem", "SDOF accelerance phase at resonance (deg)", atan2(im[100], re[100]) / KO_DEG,
+              90.0, 0, 1e-9, "closed form");
   /* far above resonance: the mass line 1/m, phase 0 */
   double fh = 100 * fn, rh, ih;
   KO_CHECK_OK(ko_frf_modal(1, &wn, &phi, &phi, zeta, &fh, 1, &rh, &ih, &ctx), &ctx);
-  KO_CHECK_CLOSE(rh, 1 / m, 1e-3, 0);
+  KO_VALIDATE("fem", "SDOF accelerance at 100 f_n (1/kg)", rh, 1 / m, 1e-3, 0,
+              "mass line 1/m");
 }
 
 /* Free-free chain of n masses joined by springs. */
@@ -91,10 +101,18 @@ static void test_chain(void) {
         KO_CHECK(LAPACKE_zgesv(LAPACK_COL_MAJOR, N, 1, D, N, piv, x, N) == 0);
         double complex a = -w * w * x[r];
         double scale = cabs(a);
-        KO_CHECK_CLOSE(re[i], creal(a), 0, 1e-9 * scale + 1e-14);
+        if (r == 0 && e == 3 && i == 10) { /* end to end at 105 Hz */
+          KO_VALIDATE("fem", "4-mass chain end-to-end accelerance at 105 Hz, real part (1/kg)",
+                      re[i], creal(a), 0, 1e-9 * scale + 1e-14,
+                      "direct complex solve (LAPACK zgesv)");
+          KO_VALIDATE("fem", "4-mass chain accelerance at 105 Hz, Re H_14 vs Re H_41 (1/kg)",
+                      re2[i], re[i], 1e-12, 1e-15, "reciprocity");
+        } else {
+          KO_CHECK_CLOSE(re[i], creal(a), 0, 1e-9 * scale + 1e-14);
+          KO_CHECK_CLOSE(re2[i], re[i], 1e-12, 1e-15);
+        }
         KO_CHECK_CLOSE(im[i], cimag(a), 0, 1e-9 * scale + 1e-14);
         /* reciprocity */
-        KO_CHECK_CLOSE(re2[i], re[i], 1e-12, 1e-15);
         KO_CHECK_CLOSE(im2[i], im[i], 1e-12, 1e-15);
       }
     }

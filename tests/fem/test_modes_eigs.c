@@ -116,7 +116,15 @@ static void test_beam(cholmod_common *cm, int clamped) {
         KO_CHECK(err < prev_err[k] || err < 1e-9); /* convergence */
         prev_err[k] = err;
         if (meshes[mi] >= 8) KO_CHECK_CLOSE(f, fa, 5e-3, 0);
-        if (meshes[mi] >= 16) KO_CHECK_CLOSE(f, fa, 1e-4, 0);
+        if (meshes[mi] >= 16) {
+          static const char *const q[2][2] = {
+              {"free-free beam first bending frequency, 16 elements (Hz)",
+               "free-free beam second bending frequency, 16 elements (Hz)"},
+              {"cantilever first bending frequency, 16 elements (Hz)",
+               "cantilever second bending frequency, 16 elements (Hz)"}};
+          KO_VALIDATE("fem", q[clamped][k], f, fa, 1e-4, 0,
+                      "Euler-Bernoulli beta_n L (Blevins 1979)");
+        }
       }
       /* mass orthonormality */
       for (size_t a = 0; a < e->n; a++)
@@ -150,10 +158,21 @@ static void test_dense(cholmod_common *cm) {
   KO_CHECK_OK(ko_eigs_solve(K, M, &o, &e, cm, &ctx), &ctx);
   if (e && e->n == 10)
     for (int k = 0; k < 10; k++) {
-      KO_CHECK_CLOSE(e->lambda[k], w[k], 1e-8, 0);
+      if (k == 0)
+        KO_VALIDATE("fem", "cantilever 12 elements, ARPACK 1st eigenvalue (rad^2/s^2)",
+                    e->lambda[k], w[k], 1e-8, 0, "LAPACK dsygvd");
+      else if (k == 9)
+        KO_VALIDATE("fem", "cantilever 12 elements, ARPACK 10th eigenvalue (rad^2/s^2)",
+                    e->lambda[k], w[k], 1e-8, 0, "LAPACK dsygvd");
+      else
+        KO_CHECK_CLOSE(e->lambda[k], w[k], 1e-8, 0);
       /* same shape up to sign (dsygvd vectors are also M-normalised) */
       double c = m_inner(M, e->phi + (size_t)k * e->n_dof, A + (size_t)k * (size_t)n);
-      KO_CHECK_CLOSE(fabs(c), 1.0, 1e-7, 0);
+      if (k == 0)
+        KO_VALIDATE("fem", "cantilever 12 elements, |phi_ARPACK^T M phi_dsygvd|, 1st mode",
+                    fabs(c), 1.0, 1e-7, 0, "LAPACK dsygvd");
+      else
+        KO_CHECK_CLOSE(fabs(c), 1.0, 1e-7, 0);
     }
   ko_eigs_destroy(&e);
 

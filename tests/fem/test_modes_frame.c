@@ -121,7 +121,14 @@ static void test_free_tube(void) {
         fprintf(stderr, "free tube ne=%d mode %d: %.5f / %.5f Hz, Euler-Bernoulli %.5f, "
                 "difference %.2e\n", meshes[mi], k + 1, f1, f2, fa, (f1 - fa) / fa);
         KO_CHECK_CLOSE(f1, f2, 1e-8, 0); /* bending in y and z: a degenerate pair */
-        if (meshes[mi] >= 10) KO_CHECK_CLOSE(f1, fa, 5e-3, 0);
+        if (meshes[mi] == 80) {
+          static const char *const q[2] = {
+              "free-free 5 m tube first bending frequency, 80 Timoshenko elements (Hz)",
+              "free-free 5 m tube second bending frequency, 80 Timoshenko elements (Hz)"};
+          KO_VALIDATE("fem", q[k], f1, fa, 5e-3, 0, "Euler-Bernoulli beta_n L (Blevins 1979)");
+        } else if (meshes[mi] >= 10) {
+          KO_CHECK_CLOSE(f1, fa, 5e-3, 0);
+        }
       }
       fprintf(stderr, "free tube ne=%d: max residual %.2e\n", meshes[mi], m->max_residual);
       KO_CHECK(m->max_residual < 1e-12);
@@ -153,7 +160,11 @@ static void test_cantilever(void) {
     for (int k = 0; k < 2 && m->n == 4; k++) {
       double fa = eb_hz(bl[k], L);
       fprintf(stderr, "cantilever mode %d: %.5f Hz, analytic %.5f\n", k + 1, m->f_Hz[2 * k], fa);
-      KO_CHECK_CLOSE(m->f_Hz[2 * k], fa, 5e-3, 0);
+      static const char *const q[2] = {
+          "cantilever 3 m tube first bending frequency, 40 elements (Hz)",
+          "cantilever 3 m tube second bending frequency, 40 elements (Hz)"};
+      KO_VALIDATE("fem", q[k], m->f_Hz[2 * k], fa, 5e-3, 0,
+                  "Euler-Bernoulli beta_n L (Blevins 1979)");
       KO_CHECK_CLOSE(m->f_Hz[2 * k + 1], fa, 5e-3, 0);
     }
   }
@@ -228,6 +239,10 @@ static void test_ladder(void) {
     double sum = 0;
     for (size_t g = 0; g < m->n_groups; g++) sum += m->group_energy[k * m->n_groups + g];
     if (k < m->n_rigid) KO_CHECK(fabs(sum) < 1e-6 * m->lambda[m->n - 1]);
+    else if (k == m->n_rigid)
+      KO_VALIDATE("fem",
+                  "ladder first elastic mode, strain energy summed over groups (J/kg, mass-normalised)",
+                  sum, 0.5 * m->lambda[k], 1e-8, 0, "phi^T K phi / 2 = lambda / 2");
     else KO_CHECK_CLOSE(sum, 0.5 * m->lambda[k], 1e-8, 0);
   }
   KO_CHECK(first_twist < first_bend);
@@ -238,7 +253,12 @@ static void test_ladder(void) {
   KO_CHECK_OK(ko_frf_compute(m, a, 2, b, 2, 0.01, fr, 5, r1, i1, &ctx), &ctx);
   KO_CHECK_OK(ko_frf_compute(m, b, 2, a, 2, 0.01, fr, 5, r2, i2, &ctx), &ctx);
   for (int i = 0; i < 5; i++) {
-    KO_CHECK_CLOSE(r1[i], r2[i], 1e-12, 1e-18);
+    if (i == 2)
+      KO_VALIDATE("fem",
+                  "ladder corner-to-corner vertical accelerance at 60 Hz, Re H_ab vs Re H_ba (1/kg)",
+                  r1[i], r2[i], 1e-12, 1e-18, "Maxwell-Betti reciprocity");
+    else
+      KO_CHECK_CLOSE(r1[i], r2[i], 1e-12, 1e-18);
     KO_CHECK_CLOSE(i1[i], i2[i], 1e-12, 1e-18);
   }
   ko_ctx_init(&ctx);
@@ -274,6 +294,12 @@ static void test_ladder(void) {
       for (size_t k = 0; k < 30; k++) {
         /* rigid-body eigenvalues are zero to round-off of the largest */
         if (k < 6) KO_CHECK(fabs(e->lambda[k]) < 1e-10 * scale && fabs(w[k]) < 1e-10 * scale);
+        else if (k == 6)
+          KO_VALIDATE("fem", "ladder frame, ARPACK first elastic eigenvalue (rad^2/s^2)",
+                      e->lambda[k], w[k], 1e-8, 0, "LAPACK dsygvd");
+        else if (k == 29)
+          KO_VALIDATE("fem", "ladder frame, ARPACK 30th eigenvalue (rad^2/s^2)", e->lambda[k], w[k],
+                      1e-8, 0, "LAPACK dsygvd");
         else KO_CHECK_CLOSE(e->lambda[k], w[k], 1e-8, 0);
       }
       for (size_t a2 = 0; a2 < 30; a2++)
