@@ -88,9 +88,12 @@ static void test_steady_gain(ko_sim *sim, const ko_vehicle *v) {
   KO_CHECK_OK(ko_sim_run(sim, &m, &met, &h, &ctx), &ctx);
   size_t last = h.n_rows - 1;
   KO_CHECK_CLOSE(col(&h, last, KO_H_T), 6.0, 1e-12, 1e-12);
-  KO_CHECK_CLOSE(col(&h, last, KO_H_R), r_ss, 0.01, 0);
-  KO_CHECK_CLOSE(col(&h, last, KO_H_VY), vy_ss, 0.01, 1e-5);
-  KO_CHECK_CLOSE(col(&h, last, KO_H_AY), u * r_ss, 0.01, 0);
+  KO_VALIDATE("vehicle", "simulated steady yaw rate, 0.3 deg steer at 15 m/s (rad/s)",
+              col(&h, last, KO_H_R), r_ss, 0.01, 0, "linear bicycle model (Segel 1956)");
+  KO_VALIDATE("vehicle", "simulated steady lateral velocity, 0.3 deg steer at 15 m/s (m/s)",
+              col(&h, last, KO_H_VY), vy_ss, 0.01, 1e-5, "linear bicycle model (Segel 1956)");
+  KO_VALIDATE("vehicle", "simulated steady lateral acceleration, 0.3 deg steer at 15 m/s (m/s^2)",
+              col(&h, last, KO_H_AY), u * r_ss, 0.01, 0, "linear bicycle model (Segel 1956)");
   KO_CHECK_CLOSE(col(&h, last, KO_H_VX), u, 1e-3, 0);
   ko_history_free(&h);
 }
@@ -133,13 +136,18 @@ static void test_sine(ko_sim *sim, const ko_vehicle *v) {
   KO_CHECK_OK(ko_sim_run(sim, &m, &met, &h, &ctx), &ctx);
   double amp, ph;
   fit(&h, KO_H_R, w, 5.0, 8.0, &amp, &ph);
-  KO_CHECK_CLOSE(amp, cabs(Gr) * d0, 0.01, 0);
-  KO_CHECK_CLOSE(ph, carg(Gr), 0, 0.01); /* 0.01 rad */
+  KO_VALIDATE("vehicle", "1 Hz sine steer: yaw-rate amplitude (rad/s)", amp, cabs(Gr) * d0, 0.01,
+              0, "linear bicycle model frequency response (Pacejka 2012 sec. 1.3)");
+  KO_VALIDATE("vehicle", "1 Hz sine steer: yaw-rate phase (rad)", ph, carg(Gr), 0, 0.01,
+              "linear bicycle model frequency response (Pacejka 2012 sec. 1.3)"); /* 0.01 rad */
   fprintf(stderr, "yaw rate: amp %.6g (bicycle %.6g), phase %.4f deg (bicycle %.4f)\n", amp,
           cabs(Gr) * d0, ph / KO_DEG, carg(Gr) / KO_DEG);
   fit(&h, KO_H_AY, w, 5.0, 8.0, &amp, &ph);
-  KO_CHECK_CLOSE(amp, cabs(Gay) * d0, 0.01, 0);
-  KO_CHECK_CLOSE(ph, carg(Gay), 0, 0.01);
+  KO_VALIDATE("vehicle", "1 Hz sine steer: lateral-acceleration amplitude (m/s^2)", amp,
+              cabs(Gay) * d0, 0.01, 0,
+              "linear bicycle model frequency response (Pacejka 2012 sec. 1.3)");
+  KO_VALIDATE("vehicle", "1 Hz sine steer: lateral-acceleration phase (rad)", ph, carg(Gay), 0,
+              0.01, "linear bicycle model frequency response (Pacejka 2012 sec. 1.3)");
   fprintf(stderr, "lateral acc: amp %.6g (bicycle %.6g), phase %.4f deg (bicycle %.4f)\n",
           amp, cabs(Gay) * d0, ph / KO_DEG, carg(Gay) / KO_DEG);
   /* every metric present and finite */
@@ -221,6 +229,9 @@ static void test_rk4_order(void) {
     fprintf(stderr, "RK4 channel %d: errors %.3g %.3g %.3g, ratios %.2f %.2f\n", j,
             got[0][j], got[1][j], got[2][j], r1, r2);
     KO_CHECK(r2 > 12.0 && r2 < 20.0);
+    if (j == 1) /* the same bound, 12 < ratio < 20, as a row of docs/validation.md */
+      KO_VALIDATE("vehicle", "RK4 yaw-rate error ratio for dt 2 ms to 1 ms", r2, 16.0, 0.25, 0,
+                  "fourth-order convergence 2^4");
   }
   ko_sim_destroy(&sim);
 }
