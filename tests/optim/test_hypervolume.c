@@ -28,7 +28,9 @@ static void hand_cases(void) {
   KO_CHECK_CLOSE(hv(a, 3, 2, r2), 6.0, 0, 1e-15);
   /* plus a dominated point, a duplicate, a point beyond ref, a NaN */
   const double b[] = {3, 1, 2.5, 2.5, 1, 3, 2, 2, 5, 0, 2, 2, NAN, 0, 0, 4};
-  KO_CHECK_CLOSE(hv(b, 8, 2, r2), 6.0, 0, 1e-15);
+  KO_VALIDATE("optim",
+              "2-D hypervolume of a staircase with dominated, duplicate, outside and NaN points",
+              hv(b, 8, 2, r2), 6.0, 0, 1e-15, "hand calculation");
   KO_CHECK_CLOSE(hv(b, 0, 2, r2), 0.0, 0, 0);
   const double r3a[3] = {1, 2, 3};
   const double c[] = {0, 0, 0};
@@ -37,7 +39,8 @@ static void hand_cases(void) {
   const double d[] = {0, 0, 1, 1, 1, 0};
   KO_CHECK_CLOSE(hv(d, 2, 3, r3), 5.0, 0, 1e-15); /* 4 + 2 - 1 */
   const double e[] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
-  KO_CHECK_CLOSE(hv(e, 3, 3, r3), 7.0, 0, 1e-15); /* 12 - 6 + 1 */
+  KO_VALIDATE("optim", "3-D hypervolume of three unit points, reference (2, 2, 2)", hv(e, 3, 3, r3),
+              7.0, 0, 1e-15, "inclusion-exclusion 12 - 6 + 1"); /* 12 - 6 + 1 */
   /* all at one height: area times (r3 - z) */
   const double g[] = {1, 3, 0.5, 2, 2, 0.5, 3, 1, 0.5};
   const double r3g[3] = {4, 4, 2};
@@ -107,7 +110,17 @@ static void zdt(int which, size_t N) {
   KO_CHECK(hup >= exact - 1e-15);
   /* the bound: sum over cells of dx * df2 <= (1/N) * (f2(0) - f2(1)) = 1/N */
   KO_CHECK(hup - hlo <= (1.0 + 1e-9) / (double)N);
-  KO_CHECK_CLOSE(hlo, exact, 0, hup - hlo);
+  if (N >= 100000) {
+    char q[160];
+    snprintf(q, sizeof q,
+             "ZDT%d front hypervolume, %zu samples (tolerance: upper - lower bound %.1e)", which,
+             N + 1, hup - hlo);
+    KO_VALIDATE("optim", q, hlo, exact, 0, hup - hlo,
+                which == 1 ? "Zitzler, Deb & Thiele 2000: ZDT1 HV 2/3"
+                           : "Zitzler, Deb & Thiele 2000: ZDT2 HV 1/3");
+  } else {
+    KO_CHECK_CLOSE(hlo, exact, 0, hup - hlo);
+  }
   fprintf(stderr, "ZDT%d N=%zu: HV %.10f (exact %.10f, bound %.2e)\n", which, N, hlo,
           exact, hup - hlo);
   free(lo);
@@ -148,7 +161,16 @@ static void dtlz2(size_t K) {
   /* error of first order in the step: the cell's box gap is O(h) in every
    * coordinate over a surface of area pi/2, so upper - lower <= 3 h */
   KO_CHECK(hup - hlo <= 3 * h);
-  KO_CHECK_CLOSE(hlo, exact, 0, hup - hlo);
+  if (K >= 1000) {
+    char q[160];
+    snprintf(q, sizeof q,
+             "DTLZ2 3-objective front hypervolume, %zu samples (tolerance: upper - lower bound "
+             "%.1e)",
+             np, hup - hlo);
+    KO_VALIDATE("optim", q, hlo, exact, 0, hup - hlo, "Deb et al. 2002: DTLZ2 HV 1 - pi/6");
+  } else {
+    KO_CHECK_CLOSE(hlo, exact, 0, hup - hlo);
+  }
   fprintf(stderr, "DTLZ2 K=%zu (%zu points, %.3f s): HV %.8f (exact %.8f, bound %.2e)\n",
           K, np, dt, hlo, exact, hup - hlo);
   free(lo);
