@@ -2,7 +2,8 @@
 # every tests/cli/*.sh an end-to-end test of the program; both register
 # themselves here, so a new test needs no edit of this file.
 # Label "slow" marks tests left out of the sanitizer build (see ./kartopt test):
-# a test file opts in with a line "// ctest-labels: slow".
+# a test file opts in with a line "// ctest-labels: slow".  A line
+# "// ctest-env: NAME=VALUE" adds to (or overrides) the test's environment.
 file(GLOB KO_TEST_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*/test_*.c")
 foreach(src IN LISTS KO_TEST_SOURCES)
   get_filename_component(name "${src}" NAME_WE)
@@ -21,8 +22,14 @@ foreach(src IN LISTS KO_TEST_SOURCES)
     string(REPLACE " " ";" l "${l}")
     list(APPEND test_labels ${l})
   endif()
+  set(test_env "KO_SOURCE_DIR=${PROJECT_SOURCE_DIR}" "OPENBLAS_NUM_THREADS=1")
+  file(STRINGS "${src}" envs REGEX "^// ctest-env:")
+  foreach(e IN LISTS envs)
+    string(REGEX REPLACE "^// ctest-env: *" "" e "${e}")
+    list(APPEND test_env "${e}")
+  endforeach()
   set_tests_properties("${module}/${name}" PROPERTIES LABELS "${test_labels}"
-    ENVIRONMENT "KO_SOURCE_DIR=${PROJECT_SOURCE_DIR};OPENBLAS_NUM_THREADS=1")
+    ENVIRONMENT "${test_env}")
 endforeach()
 
 file(GLOB KO_CLI_TESTS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh")

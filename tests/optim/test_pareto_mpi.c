@@ -1,3 +1,4 @@
+// ctest-env: ASAN_OPTIONS=detect_leaks=0:abort_on_error=1
 /* The MPI split of a Pareto sweep.  Run by CTest on its own it initialises
  * MPI as a singleton (one rank) and checks that the --mpi path gives the
  * same front as the plain single-process sweep.  Run by
