@@ -44,6 +44,27 @@ int ko_cli_finish(int rc) {
   return rc;
 }
 
+ko_status ko_cli_write_vtk(const char *path, const ko_frame *f, const ko_static_result *res,
+                           ko_ctx *ctx) {
+  ko_vtk_field pf[2], cf[1];
+  ko_vtk_fields fields = {pf, 0, cf, 0};
+  double *vm = NULL;
+  if (res) {
+    vm = ko_calloc(ctx, f->n_elements ? f->n_elements : 1, sizeof *vm);
+    if (!vm) return ctx->status;
+    for (size_t e = 0; e < f->n_elements; e++)
+      vm[e] = fmax(res->elements[e].von_mises_Pa[0], res->elements[e].von_mises_Pa[1]);
+    pf[0] = (ko_vtk_field){"displacement_m", res->u_full, 3, 6};
+    pf[1] = (ko_vtk_field){"rotation_rad", res->u_full + 3, 3, 6};
+    cf[0] = (ko_vtk_field){"von_mises_Pa", vm, 1, 0};
+    fields.n_point = 2;
+    fields.n_cell = 1;
+  }
+  ko_status st = ko_io_write_vtk(f, &fields, path, ctx);
+  ko_free(vm);
+  return st;
+}
+
 int ko_cli_parse_double(const char *text, double *out) {
   char *end = NULL;
   errno = 0;

@@ -87,41 +87,18 @@ int ko_cmd_export(int argc, char **argv) {
     return ko_cli_fail("export", &ctx);
   }
   ko_static_result *res = NULL;
-  double *vm = NULL;
   if (vtk && case_name) {
     const ko_load_case *lc = ko_frame_find_case(f, case_name);
-    if (!lc) {
+    if (!lc)
       ko_fail(&ctx, KO_ERR_INPUT, "frame '%s' has no load case '%s'", f->name, case_name);
-    } else if (!ko_static_solve(f, lc, &res, &ctx)) {
-      vm = ko_calloc(&ctx, f->n_elements ? f->n_elements : 1, sizeof *vm);
-      for (size_t e = 0; vm && e < f->n_elements; e++)
-        vm[e] = res->elements[e].von_mises_Pa[0] > res->elements[e].von_mises_Pa[1]
-                    ? res->elements[e].von_mises_Pa[0]
-                    : res->elements[e].von_mises_Pa[1];
-    }
-    if (ctx.status) {
-      ko_static_result_destroy(&res);
-      ko_frame_destroy(&f);
-      return ko_cli_fail("export", &ctx);
-    }
+    else
+      ko_static_solve(f, lc, &res, &ctx);
   }
-  if (vtk) {
-    ko_vtk_field pf[2], cf[1];
-    ko_vtk_fields fields = {pf, 0, cf, 0};
-    if (res) {
-      pf[0] = (ko_vtk_field){"displacement_m", res->u_full, 3, 6};
-      pf[1] = (ko_vtk_field){"rotation_rad", res->u_full + 3, 3, 6};
-      cf[0] = (ko_vtk_field){"von_mises_Pa", vm, 1, 0};
-      fields.n_point = 2;
-      fields.n_cell = 1;
-    }
-    st = ko_io_write_vtk(f, &fields, vtk, &ctx);
-    ko_free(vm);
-    if (st) {
-      ko_static_result_destroy(&res);
-      ko_frame_destroy(&f);
-      return ko_cli_fail("export", &ctx);
-    }
+  if (!ctx.status && vtk) ko_cli_write_vtk(vtk, f, res, &ctx);
+  if (ctx.status) {
+    ko_static_result_destroy(&res);
+    ko_frame_destroy(&f);
+    return ko_cli_fail("export", &ctx);
   }
   size_t n_cells = f->n_elements;
   for (size_t l = 0; l < f->n_links; l++) n_cells += f->links[l].n_dependent;

@@ -13,11 +13,13 @@ const char ko_cmd_static_summary[] =
     "static load case (bench test): displacements, torsional stiffness, stresses";
 
 static const char usage[] =
-    "kartopt static FRAME [--case NAME] [--json] [--element-scale S]\n"
+    "kartopt static FRAME [--case NAME] [--json] [--vtk FILE] [--element-scale S]\n"
     "  FRAME               frame file (.yaml)\n"
     "  --case NAME         load case to solve (bench-left, bench-right, ...); without it,\n"
     "                      the cases are listed\n"
     "  --json              one JSON object on stdout\n"
+    "  --vtk FILE          the frame with the case's displacement, rotation and von Mises\n"
+    "                      stress for ParaView (.vtu, or legacy VTK if FILE ends .vtk)\n"
     "  --element-scale S   multiply the file's element length by S (0.5: 2x finer)";
 
 static json_t *vec3_json(const double v[3], double scale) {
@@ -50,7 +52,7 @@ static int list_cases(const ko_frame *f, int as_json) {
 }
 
 int ko_cmd_static(int argc, char **argv) {
-  const char *path = NULL, *case_name = NULL;
+  const char *path = NULL, *case_name = NULL, *vtk = NULL;
   int as_json = 0;
   ko_io_frame_options opt = {1.0};
   for (int i = 1; i < argc; i++) {
@@ -59,6 +61,9 @@ int ko_cmd_static(int argc, char **argv) {
       return 0;
     } else if (!strcmp(argv[i], "--json")) {
       as_json = 1;
+    } else if (!strcmp(argv[i], "--vtk")) {
+      if (i + 1 >= argc) return ko_cli_usage_error("static", usage, "--vtk needs a file name");
+      vtk = argv[++i];
     } else if (!strcmp(argv[i], "--case")) {
       if (i + 1 >= argc) return ko_cli_usage_error("static", usage, "--case needs a name");
       case_name = argv[++i];
@@ -107,7 +112,8 @@ int ko_cmd_static(int argc, char **argv) {
   }
   double seconds = ko_seconds() - t0;
   double frame_mass = 0, *gm = ko_calloc(&ctx, f->n_groups + 1, sizeof *gm);
-  if (!gm || ko_frame_group_masses(f, gm, &frame_mass, &ctx)) {
+  if (!gm || ko_frame_group_masses(f, gm, &frame_mass, &ctx) ||
+      (vtk && ko_cli_write_vtk(vtk, f, r, &ctx))) {
     ko_free(gm);
     ko_static_result_destroy(&r);
     ko_frame_destroy(&f);
