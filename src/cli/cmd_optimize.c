@@ -1,7 +1,10 @@
 /* kartopt optimize PROBLEM: runs the NLopt optimisation of a problem file,
  * one sub-problem per presence combination, every evaluation in a SQLite run
  * database (resumed when the same problem is run again), and writes
- * best.yaml, summary.json and convergence.png into the output folder. */
+ * best.yaml, summary.json and convergence.png into the output folder.  A
+ * problem with 2 or 3 objectives is swept instead (epsilon constraint,
+ * threads, MPI, Slurm sub-problems: ko_cli_pareto_sweep, shared with
+ * kartopt pareto --run). */
 #include <errno.h>
 #include <jansson.h>
 #include <math.h>
@@ -13,13 +16,14 @@
 #include "cli/cli.h"
 #include "io/io.h"
 #include "optim/optim.h"
-#include "vehicle/vehicle.h"
+#include "optim/pareto.h"
 
 const char ko_cmd_optimize_summary[] = "NLopt run of a problem file, run database, best design";
 
 static const char usage[] =
     "kartopt optimize PROBLEM [--db FILE] [--out DIR] [--maxeval N] [--seed N] [--json] "
-    "[--quiet]";
+    "[--quiet]\n"
+    "       (2-3 objectives) [--points N] [--threads N] [--mpi] [--subproblem K]";
 
 /* OpenBLAS (cblas.h); one thread keeps the factorisations bit-reproducible
  * run to run, which a resumed run's bitwise replay relies on. */
@@ -161,30 +165,10 @@ out:
   return s;
 }
 
-/* The kart model: frame, vehicle data (the frame file's vehicle block, or
- * the file the problem names) and maneuvers read here, the evaluator built
- * in src/optim. */
-static ko_status kart_evaluator(const ko_problem *p, ko_evaluator **ev, ko_ctx *ctx) {
-  ko_frame *frame = NULL;
-  ko_vehicle veh;
-  static ko_maneuver man[4];
-  ko_status s = ko_io_read_kart_inputs(p, &frame, &veh, man, ctx);
-  if (s) return s;
-  ko_kart_inputs in = {frame, &veh, man, p->n_maneuvers};
-  s = ko_kart_evaluator_create(p, &in, ev, ctx);
-  ko_frame_destroy(&frame);
-  return s;
-}
-
-static ko_status make_evaluator(const ko_problem *p, ko_evaluator **ev, ko_ctx *ctx) {
-  if (p->model == KO_MODEL_ANALYTIC) return ko_analytic_evaluator_create(p, ev, ctx);
-  return kart_evaluator(p, ev, ctx);
-}
-
 int ko_cmd_optimize(int argc, char **argv) {
   const char *problem_path = NULL, *db_path = NULL, *out_dir = NULL;
-  long maxeval = -1, seed = -1;
-  int json = 0, quiet = 0;
+  long maxeval = -1, seed = -1, points = 0, threads = 0, subproblem = -1;
+  int json = 0, quiet = 0, mpi = 0;
   for (int i = 1; i < argc; i++) {
     const char *a = argv[i];
     if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
@@ -199,18 +183,39 @@ int ko_cmd_optimize(int argc, char **argv) {
              "  --seed N      random seed (overrides the file)\n"
              "  --json        one JSON object on stdout\n"
              "  --quiet       no progress output\n\n"
-             "Writes DIR/best.yaml (a frame file), DIR/summary.json, DIR/convergence.png.\n",
+             "Writes DIR/best.yaml (a frame file), DIR/summary.json, DIR/convergence.png.\n\n"
+             "A problem with 2 or 3 objectives runs the epsilon-constraint sweep\n"
+             "(docs/optimisation.md, docs/cluster.md) and writes DIR/pareto.csv,\n"
+             "pareto.json, pareto.png and DIR/designs/ instead; there also:\n"
+             "  --points N      epsilon values per constrained objective (default: the\n"
+             "                  problem's pareto.points, else 10)\n"
+             "  --threads N     sub-problems in parallel threads (default 1)\n"
+             "  --mpi           split sub-problems over MPI ranks (mpirun -np N ...)\n"
+             "  --subproblem K  run the anchors and sub-problem K only (Slurm arrays)\n",
              usage);
       return 0;
     } else if (!strcmp(a, "--json")) {
       json = 1;
     } else if (!strcmp(a, "--quiet")) {
       quiet = 1;
+    } else if (!strcmp(a, "--mpi")) {
+      mpi = 1;
     } else if ((!strcmp(a, "--db") || !strcmp(a, "--out") || !strcmp(a, "--maxeval") ||
-                !strcmp(a, "--seed")) && i + 1 < argc) {
+                !strcmp(a, "--seed") || !strcmp(a, "--points") || !strcmp(a, "--threads") ||
+                !strcmp(a, "--subproblem")) && i + 1 < argc) {
       const char *v = argv[++i];
       if (!strcmp(a, "--db")) db_path = v;
       else if (!strcmp(a, "--out")) out_dir = v;
+      else if (!strcmp(a, "--points")) {
+        if (ko_cli_parse_long(v, 1, 1000, &points))
+          return ko_cli_usage_error("optimize", usage, "--points needs an integer 1..1000");
+      } else if (!strcmp(a, "--threads")) {
+        if (ko_cli_parse_long(v, 1, 256, &threads))
+          return ko_cli_usage_error("optimize", usage, "--threads needs an integer 1..256");
+      } else if (!strcmp(a, "--subproblem")) {
+        if (ko_cli_parse_long(v, 0, 1000000, &subproblem))
+          return ko_cli_usage_error("optimize", usage, "--subproblem needs an integer >= 0");
+      }
       else if (!strcmp(a, "--maxeval")) {
         if (ko_cli_parse_long(v, 1, 100000000, &maxeval))
           return ko_cli_usage_error("optimize", usage, "--maxeval needs a positive integer");
@@ -225,6 +230,12 @@ int ko_cmd_optimize(int argc, char **argv) {
       return ko_cli_usage_error("optimize", usage, "one problem file only");
     }
   }
+  if (mpi && !ko_mpi_available())
+    return ko_cli_usage_error("optimize", usage,
+                              "--mpi: this kartopt was built without MPI (install "
+                              "libopenmpi-dev and re-run cmake)");
+  if (mpi && subproblem >= 0)
+    return ko_cli_usage_error("optimize", usage, "--mpi and --subproblem exclude each other");
   if (!problem_path) return ko_cli_usage_error("optimize", usage, "no problem file given");
 
   openblas_set_num_threads(1);
@@ -239,7 +250,21 @@ int ko_cmd_optimize(int argc, char **argv) {
   if (ko_io_read_problem(problem_path, &p, &ctx)) goto fail;
   if (maxeval > 0) p->alg.maxeval = maxeval;
   if (seed >= 0) p->alg.seed = (unsigned long)seed;
-  if (make_evaluator(p, &ev, &ctx)) goto fail;
+  if (p->n_objectives >= 2) {
+    /* a multi-objective problem: the Pareto sweep */
+    ko_cli_sweep_args sw = {db_path, out_dir, points, threads, mpi, subproblem, json, quiet,
+                            NULL, 0, "optimize"};
+    rc = ko_cli_pareto_sweep(p, &sw);
+    goto out;
+  }
+  if (points > 0 || threads > 0 || mpi || subproblem >= 0) {
+    ko_fail_at(&ctx, KO_ERR_USAGE, p->path, p->objectives[0].where.line,
+               p->objectives[0].where.column, "objective",
+               "--points, --threads, --mpi and --subproblem are for a problem with 2 or 3 "
+               "objectives (a Pareto sweep); this one has one");
+    goto fail;
+  }
+  if (ko_cli_make_evaluator(p, &ev, &ctx)) goto fail;
   if (!out_dir) {
     snprintf(outbuf, sizeof outbuf, "results/%s", p->name);
     out_dir = outbuf;

@@ -451,16 +451,16 @@ static void print_front(const json_t *res) {
   printf("written to %s\n", json_string_value(json_object_get(res, "out_dir")));
 }
 
-/* ---- evaluators for --run --------------------------------------------------- */
+/* ---- the sweep, shared by pareto --run and optimize ------------------------- */
 
-static ko_status make_evaluator(const ko_problem *p, ko_evaluator **ev, ko_ctx *ctx) {
+ko_status ko_cli_make_evaluator(const ko_problem *p, ko_evaluator **ev, ko_ctx *ctx) {
   if (p->model == KO_MODEL_ANALYTIC) {
     if (ko_pareto_analytic_known(p->function))
       return ko_pareto_analytic_evaluator_create(p, ev, ctx);
     return ko_analytic_evaluator_create(p, ev, ctx);
   }
-  /* the kart model, as kartopt optimize builds it (one per worker thread:
-   * every call reads its own inputs) */
+  /* the kart model (one per worker thread: every call reads its own inputs;
+   * the evaluator copies the maneuvers) */
   *ev = NULL;
   ko_frame *frame = NULL;
   ko_vehicle veh;
@@ -475,41 +475,47 @@ static ko_status make_evaluator(const ko_problem *p, ko_evaluator **ev, ko_ctx *
 
 typedef struct run_progress {
   int tty, quiet;
+  const char *cmd;
 } run_progress;
 
 static void on_progress(void *user, const ko_pareto_progress *pr) {
   run_progress *rp = user;
   if (rp->quiet) return;
-  fprintf(stderr, "%s[pareto] sub-problem %zu done (%zu/%zu)  evaluations %lld  front %zu",
-          rp->tty ? "\r\033[K" : "", pr->k, pr->done, pr->total, pr->evals, pr->front_size);
+  fprintf(stderr, "%s[%s] sub-problem %zu done (%zu/%zu)  evaluations %lld  front %zu",
+          rp->tty ? "\r\033[K" : "", rp->cmd, pr->k, pr->done, pr->total, pr->evals,
+          pr->front_size);
   if (pr->have_hv) fprintf(stderr, "  hypervolume %.5f", pr->hypervolume);
   fprintf(stderr, "  %.1f s%s", pr->elapsed_s, rp->tty ? "" : "\n");
   fflush(stderr);
 }
 
-static int cmd_run(const char *problem_path, const char *db_path, const char *out_dir,
-                   long points, long threads, int mpi, long subproblem, long maxeval, int json,
-                   int quiet, const char *const *objs, int m_objs) {
+int ko_cli_pareto_sweep(const ko_problem *p, const ko_cli_sweep_args *a) {
   ko_ctx ctx;
   ko_ctx_init(&ctx);
-  ko_problem *p = NULL;
   json_t *res = NULL;
   int rc = 0;
+  const char *cmd = a->cmd ? a->cmd : "pareto";
+  const char *out_dir = a->out_dir, *db_path = a->db_path;
   char outbuf[KO_OPT_PATH_MAX], dbbuf[KO_OPT_PATH_MAX + 16];
-  if (ko_io_read_problem(problem_path, &p, &ctx)) goto fail;
-  if (maxeval > 0) p->alg.maxeval = maxeval;
   if (p->n_objectives < 2 || p->n_objectives > 3) {
     ko_fail_at(&ctx, KO_ERR_INPUT, p->path, 0, 0, "objective",
                "a Pareto sweep needs a list of 2 or 3 objectives, this problem has %zu",
                p->n_objectives);
     goto fail;
   }
-  if (objs && (size_t)m_objs != p->n_objectives) {
+  if (a->objectives && (size_t)a->n_objectives != p->n_objectives) {
     ko_fail_at(&ctx, KO_ERR_USAGE, p->path, 0, 0, "objective",
-               "--objectives names %d metrics for a problem with %zu objectives", m_objs,
-               p->n_objectives);
+               "--objectives names %d metrics for a problem with %zu objectives",
+               a->n_objectives, p->n_objectives);
     goto fail;
   }
+  if (a->mpi && a->subproblem >= 0) {
+    ko_fail(&ctx, KO_ERR_USAGE, "--mpi and --subproblem exclude each other");
+    goto fail;
+  }
+  /* epsilon points: the command line, else the problem's pareto.points */
+  long points = a->points > 0 ? a->points : p->pareto_points > 0 ? (long)p->pareto_points : 10;
+  long threads = a->threads > 0 ? a->threads : 1;
   if (!out_dir) {
     snprintf(outbuf, sizeof outbuf, "results/%s", p->name);
     out_dir = outbuf;
@@ -528,53 +534,55 @@ static int cmd_run(const char *problem_path, const char *db_path, const char *ou
   sigemptyset(&sa.sa_mask);
   sigaction(SIGINT, &sa, &old_int);
   sigaction(SIGTERM, &sa, &old_term);
-  run_progress rp = {ko_cli_is_tty(), quiet};
+  run_progress rp = {ko_cli_is_tty(), a->quiet, cmd};
   ko_pareto_sweep_options o;
   memset(&o, 0, sizeof o);
   o.db_path = db_path;
   o.n_eps = (size_t)points;
   o.n_threads = (int)threads;
-  o.subproblem = subproblem;
-  o.mpi = mpi;
-  o.make_evaluator = make_evaluator;
-  o.objective_metrics = objs;
+  o.subproblem = a->subproblem;
+  o.mpi = a->mpi;
+  o.make_evaluator = ko_cli_make_evaluator;
+  o.objective_metrics = a->objectives;
   o.stop = &stop_flag;
   o.progress = on_progress;
   o.progress_user = &rp;
   ko_pareto_sweep_result r;
-  if (!quiet)
-    fprintf(stderr, "[pareto] %s: %zu objectives, %zu sub-problems, %s, budget %ld each, %ld "
+  if (!a->quiet)
+    fprintf(stderr, "[%s] %s: %zu objectives, %zu sub-problems, %s, budget %ld each, %ld "
             "thread(s)%s, database %s\n",
-            p->name, p->n_objectives, ko_pareto_n_subproblems((int)p->n_objectives, (size_t)points),
+            cmd, p->name, p->n_objectives,
+            ko_pareto_n_subproblems((int)p->n_objectives, (size_t)points),
             ko_opt_algorithm_name(p->alg.algorithm), p->alg.maxeval, threads,
-            mpi ? ", MPI" : "", db_path);
+            a->mpi ? ", MPI" : "", db_path);
   ko_status s = ko_pareto_sweep_run(p, &o, &r, &ctx);
   sigaction(SIGINT, &old_int, NULL);
   sigaction(SIGTERM, &old_term, NULL);
-  if (!quiet && rp.tty) fprintf(stderr, "\n");
+  if (!a->quiet && rp.tty) fprintf(stderr, "\n");
   if (s) {
-    if (mpi) ko_mpi_finalize();
+    if (a->mpi) ko_mpi_finalize();
     goto fail;
   }
   if (r.mpi_rank != 0) { /* rank 0 reports */
     ko_mpi_finalize();
-    ko_problem_destroy(&p);
     return 0;
   }
   res = export_front(db_path, out_dir, NULL, 0, &ctx);
-  if (mpi) ko_mpi_finalize();
+  if (a->mpi) ko_mpi_finalize();
   if (!res) goto fail;
   json_t *sw = json_object();
   json_object_set_new(sw, "subproblems", json_integer((json_int_t)r.n_subproblems));
+  json_object_set_new(sw, "points", json_integer(points));
   json_object_set_new(sw, "run", json_integer((json_int_t)r.n_run));
   json_object_set_new(sw, "failed", json_integer((json_int_t)r.n_failed));
   json_object_set_new(sw, "interrupted", json_boolean(r.interrupted));
   json_object_set_new(sw, "threads", json_integer(threads));
   json_object_set_new(sw, "mpi_ranks", json_integer(r.mpi_size));
-  json_object_set_new(sw, "subproblem", subproblem >= 0 ? json_integer(subproblem) : json_null());
+  json_object_set_new(sw, "subproblem",
+                      a->subproblem >= 0 ? json_integer(a->subproblem) : json_null());
   json_object_set_new(sw, "wall_s", json_real(r.wall_s));
   json_object_set_new(res, "sweep", sw);
-  if (json) {
+  if (a->json) {
     rc = ko_cli_print_json(res);
     res = NULL;
   } else {
@@ -582,12 +590,21 @@ static int cmd_run(const char *problem_path, const char *db_path, const char *ou
     if (r.interrupted) printf("interrupted: run the same command again to resume\n");
   }
   json_decref(res);
-  ko_problem_destroy(&p);
   return rc ? rc : r.interrupted ? ko_status_exit_code(KO_ERR_INTERRUPTED) : 0;
 fail:
   json_decref(res);
+  return ko_cli_fail(cmd, &ctx);
+}
+
+static int cmd_run(const char *problem_path, const ko_cli_sweep_args *a, long maxeval) {
+  ko_ctx ctx;
+  ko_ctx_init(&ctx);
+  ko_problem *p = NULL;
+  if (ko_io_read_problem(problem_path, &p, &ctx)) return ko_cli_fail("pareto", &ctx);
+  if (maxeval > 0) p->alg.maxeval = maxeval;
+  int rc = ko_cli_pareto_sweep(p, a);
   ko_problem_destroy(&p);
-  return ko_cli_fail("pareto", &ctx);
+  return rc;
 }
 
 int ko_cmd_pareto(int argc, char **argv) {
@@ -595,7 +612,7 @@ int ko_cmd_pareto(int argc, char **argv) {
   const char *inputs[256];
   size_t n_inputs = 0;
   int json = 0, quiet = 0, mpi = 0, merge = 0;
-  long points = 10, threads = 1, subproblem = -1, maxeval = -1;
+  long points = 0, threads = 1, subproblem = -1, maxeval = -1;
   for (int i = 1; i < argc; i++) {
     const char *a = argv[i];
     if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
@@ -612,7 +629,8 @@ int ko_cmd_pareto(int argc, char **argv) {
              "                     the metrics the sweep reads for the problem's objectives\n"
              "  --run PROBLEM      run the epsilon-constraint sweep of a problem with 2-3\n"
              "                     objectives first (docs/optimisation.md), then export\n"
-             "  --points N         epsilon values per constrained objective (default 10)\n"
+             "  --points N         epsilon values per constrained objective (default: the\n"
+             "                     problem's pareto.points, else 10)\n"
              "  --threads N        sub-problems in parallel threads (default 1)\n"
              "  --mpi              split sub-problems over MPI ranks (mpirun -np N ...)\n"
              "  --subproblem K     run the anchors and sub-problem K only (Slurm arrays)\n"
@@ -710,8 +728,9 @@ int ko_cmd_pareto(int argc, char **argv) {
   }
   if (run) {
     if (db) return ko_cli_usage_error("pareto", usage, "--run takes its database with --db");
-    return cmd_run(run, db_out, out_dir, points, threads, mpi, subproblem, maxeval, json, quiet,
-                   objs_text ? objs : NULL, m);
+    ko_cli_sweep_args sa = {db_out, out_dir, points, threads, mpi, subproblem, json, quiet,
+                            objs_text ? objs : NULL, m, "pareto"};
+    return cmd_run(run, &sa, maxeval);
   }
   if (!db) return ko_cli_usage_error("pareto", usage, "no run database given");
   char outbuf[KO_OPT_PATH_MAX + 16];

@@ -91,6 +91,8 @@ int ko_objective_from_name(const char *name);
 typedef struct ko_objective_spec {
   ko_objective_kind kind;
   int sense; /* +1 minimise, -1 maximise */
+  char metric[64]; /* metric a Pareto sweep reads ("inner_rear_max_lift_m"); "": the
+                    * objective's own (ko_pareto_objective_metric) */
   ko_src_pos where;
 } ko_objective_spec;
 
@@ -173,6 +175,7 @@ typedef struct ko_problem {
   ko_algorithm_spec alg;
   double failure_penalty; /* min-form objective of a failed candidate; NAN: adaptive */
   double constraint_tol;  /* g <= tol counts as feasible */
+  long pareto_points;     /* pareto.points: epsilon values per constrained objective; 0 default */
   ko_src_pos alg_where;
 } ko_problem;
 

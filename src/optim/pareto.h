@@ -141,7 +141,9 @@ ko_status ko_pareto_analytic_evaluator_create(const ko_problem *p, ko_evaluator 
 /* 1 when p->function names one of the problems above. */
 int ko_pareto_analytic_known(const char *function);
 
-/* Metric an objective reads: ko_objective_name(kind) for the kart
+/* Metric an objective reads: its spec's metric when the problem file names
+ * one (objective: [{name: inner_rear_lift, metric: inner_rear_max_lift_m}]),
+ * else ko_objective_name(kind) for the kart
  * objectives, "f1", "f2", "f3" (in order of appearance) for analytic ones;
  * the evaluator's metric of that name, or else the first whose name is it
  * followed by '_' and a unit ("corner_time" -> "corner_time_s"). */

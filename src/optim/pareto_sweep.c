@@ -15,6 +15,10 @@
 #include <string.h>
 
 void ko_pareto_objective_metric(const ko_problem *p, size_t j, char *buf, size_t size) {
+  if (p->objectives[j].metric[0]) {
+    snprintf(buf, size, "%s", p->objectives[j].metric);
+    return;
+  }
   if (p->objectives[j].kind != KO_OBJ_ANALYTIC) {
     snprintf(buf, size, "%s", ko_objective_name(p->objectives[j].kind));
     return;
