@@ -73,7 +73,11 @@ static void test_tutorial(int alg, int local, double tol) {
   ko_opt_result r;
   KO_CHECK_OK(ko_opt_run_sub(p, &wrapped, &opt, &r, &ctx), &ctx);
   KO_CHECK(r.best.valid);
-  KO_CHECK_CLOSE(r.best.objective, sqrt(8.0 / 27.0), tol, 0);
+  char q[128];
+  snprintf(q, sizeof q, "NLopt tutorial constrained minimum sqrt(8/27), %s",
+           ko_opt_algorithm_name(alg));
+  KO_VALIDATE("optim", q, r.best.objective, sqrt(8.0 / 27.0), tol, 0,
+              "NLopt tutorial: 0.5443311 at (1/3, 8/27)");
   KO_CHECK_CLOSE(r.best.x[0], 1.0 / 3.0, 10 * tol, 1e-3);
   KO_CHECK_CLOSE(r.best.x[1], 8.0 / 27.0, 10 * tol, 1e-3);
   /* one evaluator call per evaluation although objective and constraints
@@ -102,7 +106,10 @@ static void test_bounded(int alg) {
   opt.seed = 7;
   ko_opt_result r;
   KO_CHECK_OK(ko_opt_run_sub(p, ev, &opt, &r, &ctx), &ctx);
-  KO_CHECK_CLOSE(r.best.objective, 0.25, 1e-5, 0);
+  char q[128];
+  snprintf(q, sizeof q, "Rosenbrock with bound x1 <= 0.5, minimum, %s", ko_opt_algorithm_name(alg));
+  KO_VALIDATE("optim", q, r.best.objective, 0.25, 1e-5, 0,
+              "closed form f(0.5, 0.25) = 0.25 on the bound");
   KO_CHECK_CLOSE(r.best.x[0], 0.5, 0, 1e-6);
   KO_CHECK_CLOSE(r.best.x[1], 0.25, 0, 1e-3);
   fprintf(stderr, "%s rosenbrock: f = %.9f at (%.6f, %.6f) after %lld evaluations\n",
