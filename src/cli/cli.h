@@ -30,6 +30,9 @@ struct ko_static_result;
 ko_status ko_cli_write_vtk(const char *path, const ko_frame *f,
                            const struct ko_static_result *res, ko_ctx *ctx);
 
+/* 1 when path names Nastran bulk data (.bdf or .dat, any case). */
+int ko_cli_is_bdf_path(const char *path);
+
 /* Parses a finite double from an option value; returns 0 on success. */
 int ko_cli_parse_double(const char *text, double *out);
 int ko_cli_parse_long(const char *text, long min, long max, long *out);

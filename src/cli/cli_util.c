@@ -109,10 +109,14 @@ static int has_suffix(const char *s, const char *suffix) {
   return 1;
 }
 
+int ko_cli_is_bdf_path(const char *path) {
+  return has_suffix(path, ".bdf") || has_suffix(path, ".dat");
+}
+
 ko_status ko_cli_load_frame_opts(const char *path, const struct ko_io_frame_options *opt,
                                  ko_frame **out, ko_ctx *ctx) {
   *out = NULL;
-  if (has_suffix(path, ".bdf") || has_suffix(path, ".dat")) {
+  if (ko_cli_is_bdf_path(path)) {
     /* Nastran bulk data (src/io/bdf_read.c); it has its own mesh, so the
      * element-length option does not apply.  Cards not modelled and the
      * approximations made are shown, one line each, on stderr. */

@@ -22,17 +22,6 @@ static const char usage[] =
     "  --json         one JSON object on stdout\n"
     "at least one of --bdf and --vtk is needed";
 
-static int has_suffix(const char *s, const char *suffix) {
-  size_t n = strlen(s), k = strlen(suffix);
-  if (n < k) return 0;
-  for (size_t i = 0; i < k; i++) {
-    char c = s[n - k + i];
-    if (c >= 'A' && c <= 'Z') c = (char)(c - 'A' + 'a');
-    if (c != suffix[i]) return 0;
-  }
-  return 1;
-}
-
 int ko_cmd_export(int argc, char **argv) {
   const char *path = NULL, *bdf = NULL, *vtk = NULL, *case_name = NULL;
   ko_bdf_format fmt = KO_BDF_LARGE;
@@ -74,7 +63,7 @@ int ko_cmd_export(int argc, char **argv) {
   ko_frame *f = NULL;
   ko_bdf_report rep;
   memset(&rep, 0, sizeof rep);
-  int from_bdf = has_suffix(path, ".bdf") || has_suffix(path, ".dat");
+  int from_bdf = ko_cli_is_bdf_path(path);
   ko_status st = from_bdf ? ko_io_read_bdf_ex(path, &f, &rep, &ctx) : ko_cli_load_frame(path, &f, &ctx);
   if (st) return ko_cli_fail("export", &ctx);
   if (from_bdf && rep.n_unsupported)

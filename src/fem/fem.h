@@ -212,6 +212,9 @@ const ko_load_case *ko_frame_find_case(const ko_frame *f, const char *name);
 /* Length of element e (m). */
 double ko_element_length(const ko_frame *f, size_t e);
 
+/* Tube mass rho A L of element e (kg); 0 when its group is absent. */
+ko_status ko_element_tube_mass(const ko_frame *f, size_t e, double *m_kg, ko_ctx *ctx);
+
 /* Mass of the tubes of each group (kg, out[n_groups]) and in total, from
  * section area, length and density; absent groups weigh zero.  Lumped masses
  * are not frame mass. */

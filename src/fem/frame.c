@@ -230,16 +230,23 @@ double ko_element_length(const ko_frame *f, size_t e) {
   return ko_vec3_norm(d);
 }
 
+ko_status ko_element_tube_mass(const ko_frame *f, size_t e, double *m_kg, ko_ctx *ctx) {
+  const ko_group *g = &f->groups[f->elements[e].group];
+  *m_kg = 0;
+  if (!g->present) return KO_OK;
+  ko_section_props p;
+  ko_status st = ko_section_props_compute(&g->section, &p, ctx);
+  if (!st) *m_kg = p.A_m2 * ko_element_length(f, e) * f->materials[g->material].rho_kg_per_m3;
+  return st;
+}
+
 ko_status ko_frame_group_masses(const ko_frame *f, double *out, double *total, ko_ctx *ctx) {
   for (size_t g = 0; g < f->n_groups; g++) out[g] = 0;
   *total = 0;
   for (size_t e = 0; e < f->n_elements; e++) {
-    const ko_group *g = &f->groups[f->elements[e].group];
-    if (!g->present) continue;
-    ko_section_props p;
-    ko_status st = ko_section_props_compute(&g->section, &p, ctx);
+    double m;
+    ko_status st = ko_element_tube_mass(f, e, &m, ctx);
     if (st) return st;
-    double m = p.A_m2 * ko_element_length(f, e) * f->materials[g->material].rho_kg_per_m3;
     out[f->elements[e].group] += m;
     *total += m;
   }

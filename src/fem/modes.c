@@ -497,12 +497,9 @@ void ko_modes_destroy(ko_modes **m) {
 static ko_status node_weights(const ko_frame *f, int with_body, double *w, ko_ctx *ctx) {
   for (size_t i = 0; i < f->n_nodes; i++) w[i] = 0;
   for (size_t e = 0; e < f->n_elements; e++) {
-    const ko_group *g = &f->groups[f->elements[e].group];
-    if (!g->present) continue;
-    ko_section_props p;
-    ko_status st = ko_section_props_compute(&g->section, &p, ctx);
+    double m;
+    ko_status st = ko_element_tube_mass(f, e, &m, ctx);
     if (st) return st;
-    double m = p.A_m2 * ko_element_length(f, e) * f->materials[g->material].rho_kg_per_m3;
     w[f->elements[e].n1] += 0.5 * m;
     w[f->elements[e].n2] += 0.5 * m;
   }
