@@ -65,7 +65,9 @@ static void check_k_times_c(const ko_hub_compliance *hc, int validate) {
       worst = fmax(worst, fabs(s - (i == j ? 1.0 : 0.0)));
     }
   if (validate)
-    KO_VALIDATE("fem", "condensed hub stiffness times compliance, worst |K C - I| entry", worst, 0,
+    KO_VALIDATE("fem",
+                "condensed hub stiffness times compliance, worst abs(K C - I) entry (abs. tol. 1e-10)",
+                worst, 0,
                 0, 1e-10, "identity");
 }
 

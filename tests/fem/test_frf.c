@@ -42,7 +42,9 @@ static void test_sdof(void) {
    * by 90 deg at resonance for this sign convention: A = i/(2 zeta m)) */
   KO_VALIDATE("fem", "SDOF accelerance magnitude at resonance (1/kg)", hypot(re[100], im[100]),
               1 / (2 * zeta * m), 1e-12, 0, "closed form 1/(2 zeta m)");
-  KO_VALIDATE("fem", "SDOF accelerance phase at resonance (deg)", atan2(im[100], re[100]) / KO_DEG,
+  KO_VALIDATE("fem",
+              "SDOF accelerance phase at resonance (deg; abs. tol. 1e-9 deg)",
+              atan2(im[100], re[100]) / KO_DEG,
               90.0, 0, 1e-9, "closed form");
   /* far above resonance: the mass line 1/m, phase 0 */
   double fh = 100 * fn, rh, ih;
@@ -102,7 +104,9 @@ static void test_chain(void) {
         double complex a = -w * w * x[r];
         double scale = cabs(a);
         if (r == 0 && e == 3 && i == 10) { /* end to end at 105 Hz */
-          KO_VALIDATE("fem", "4-mass chain end-to-end accelerance at 105 Hz, real part (1/kg)",
+          KO_VALIDATE("fem",
+                      "4-mass chain end-to-end accelerance at 105 Hz, real part "
+                      "(1/kg; abs. tol. 1e-9 abs(H))",
                       re[i], creal(a), 0, 1e-9 * scale + 1e-14,
                       "direct complex solve (LAPACK zgesv)");
           KO_VALIDATE("fem", "4-mass chain accelerance at 105 Hz, Re H_14 vs Re H_41 (1/kg)",

@@ -169,7 +169,7 @@ static void test_dense(cholmod_common *cm) {
       /* same shape up to sign (dsygvd vectors are also M-normalised) */
       double c = m_inner(M, e->phi + (size_t)k * e->n_dof, A + (size_t)k * (size_t)n);
       if (k == 0)
-        KO_VALIDATE("fem", "cantilever 12 elements, |phi_ARPACK^T M phi_dsygvd|, 1st mode",
+        KO_VALIDATE("fem", "cantilever 12 elements, abs(phi_ARPACK^T M phi_dsygvd), 1st mode",
                     fabs(c), 1.0, 1e-7, 0, "LAPACK dsygvd");
       else
         KO_CHECK_CLOSE(fabs(c), 1.0, 1e-7, 0);

@@ -86,7 +86,7 @@ static void test_portal(void) {
                 3e-3, 0, "slope-deflection (Timoshenko & Young 1965)");
     for (int c = 1; c < 4; c++) KO_CHECK_CLOSE(r->u_full[6 * top[c]], want, 3e-3, 0);
     /* reactions balance the loads to round-off, in force and moment */
-    KO_VALIDATE("fem", "table frame sum of x reactions vs minus applied load (N)",
+    KO_VALIDATE("fem", "table frame sum of x reactions vs minus applied load (N; abs. tol. 2e-6 N)",
                 r->reaction_sum_N[0], -r->load_sum_N[0], 0, 1e-9 * 2 * H, "statics");
     for (int d = 1; d < 3; d++)
       KO_CHECK_CLOSE(r->reaction_sum_N[d], -r->load_sum_N[d], 0, 1e-9 * 2 * H);
@@ -96,7 +96,9 @@ static void test_portal(void) {
       mom += x[2] * rc[0] - x[0] * rc[2] + rc[4];
     }
     mom += 2 * h * H; /* loads at z = h */
-    KO_VALIDATE("fem", "table frame moment of reactions and loads about y (N m)", mom, 0, 0,
+    KO_VALIDATE("fem",
+                "table frame moment of reactions and loads about y (N m; abs. tol. 3e-6 N m)",
+                mom, 0, 0,
                 1e-9 * H * h, "statics");
     /* column base moment of the same slope-deflection solution */
     double th = 3 * a * want / (h * (2 * a + 3 * b));
