@@ -120,7 +120,9 @@ static void test_statics_flexible(void) {
   KO_CHECK_OK(ko_load_transfer_solve(lt, 0, 0, NULL, &w, &ctx), &ctx);
   double my = 0;
   for (int i = 0; i < 4; i++) my += (v.hub_xy_m[i][1] - 0.05) * w.Fz_N[i];
-  KO_VALIDATE("vehicle", "static lateral moment of wheel loads, CG 50 mm left (N m)", my, 0.0, 0,
+  KO_VALIDATE("vehicle",
+              "static lateral moment of wheel loads, CG 50 mm left (N m; abs. tol. 1e-9 m g)",
+              my, 0.0, 0,
               1e-9 * m * g, "statics");
   KO_CHECK(w.Fz_N[0] > w.Fz_N[1] && w.Fz_N[2] > w.Fz_N[3]);
   ko_load_transfer_destroy(&lt);

@@ -138,7 +138,9 @@ static void test_sine(ko_sim *sim, const ko_vehicle *v) {
   fit(&h, KO_H_R, w, 5.0, 8.0, &amp, &ph);
   KO_VALIDATE("vehicle", "1 Hz sine steer: yaw-rate amplitude (rad/s)", amp, cabs(Gr) * d0, 0.01,
               0, "linear bicycle model frequency response (Pacejka 2012 sec. 1.3)");
-  KO_VALIDATE("vehicle", "1 Hz sine steer: yaw-rate phase (rad)", ph, carg(Gr), 0, 0.01,
+  KO_VALIDATE("vehicle",
+              "1 Hz sine steer: yaw-rate phase (rad; abs. tol. 0.01 rad)",
+              ph, carg(Gr), 0, 0.01,
               "linear bicycle model frequency response (Pacejka 2012 sec. 1.3)"); /* 0.01 rad */
   fprintf(stderr, "yaw rate: amp %.6g (bicycle %.6g), phase %.4f deg (bicycle %.4f)\n", amp,
           cabs(Gr) * d0, ph / KO_DEG, carg(Gr) / KO_DEG);
@@ -146,7 +148,9 @@ static void test_sine(ko_sim *sim, const ko_vehicle *v) {
   KO_VALIDATE("vehicle", "1 Hz sine steer: lateral-acceleration amplitude (m/s^2)", amp,
               cabs(Gay) * d0, 0.01, 0,
               "linear bicycle model frequency response (Pacejka 2012 sec. 1.3)");
-  KO_VALIDATE("vehicle", "1 Hz sine steer: lateral-acceleration phase (rad)", ph, carg(Gay), 0,
+  KO_VALIDATE("vehicle",
+              "1 Hz sine steer: lateral-acceleration phase (rad; abs. tol. 0.01 rad)",
+              ph, carg(Gay), 0,
               0.01, "linear bicycle model frequency response (Pacejka 2012 sec. 1.3)");
   fprintf(stderr, "lateral acc: amp %.6g (bicycle %.6g), phase %.4f deg (bicycle %.4f)\n",
           amp, cabs(Gay) * d0, ph / KO_DEG, carg(Gay) / KO_DEG);
