@@ -29,7 +29,8 @@ static void hand_cases(void) {
   /* plus a dominated point, a duplicate, a point beyond ref, a NaN */
   const double b[] = {3, 1, 2.5, 2.5, 1, 3, 2, 2, 5, 0, 2, 2, NAN, 0, 0, 4};
   KO_VALIDATE("optim",
-              "2-D hypervolume of a staircase with dominated, duplicate, outside and NaN points",
+              "2-D hypervolume of a staircase with dominated, duplicate, outside and NaN points "
+              "(abs. tol. 1e-15)",
               hv(b, 8, 2, r2), 6.0, 0, 1e-15, "hand calculation");
   KO_CHECK_CLOSE(hv(b, 0, 2, r2), 0.0, 0, 0);
   const double r3a[3] = {1, 2, 3};
@@ -39,7 +40,9 @@ static void hand_cases(void) {
   const double d[] = {0, 0, 1, 1, 1, 0};
   KO_CHECK_CLOSE(hv(d, 2, 3, r3), 5.0, 0, 1e-15); /* 4 + 2 - 1 */
   const double e[] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
-  KO_VALIDATE("optim", "3-D hypervolume of three unit points, reference (2, 2, 2)", hv(e, 3, 3, r3),
+  KO_VALIDATE("optim",
+              "3-D hypervolume of three unit points, reference (2, 2, 2) (abs. tol. 1e-15)",
+              hv(e, 3, 3, r3),
               7.0, 0, 1e-15, "inclusion-exclusion 12 - 6 + 1"); /* 12 - 6 + 1 */
   /* all at one height: area times (r3 - z) */
   const double g[] = {1, 3, 0.5, 2, 2, 0.5, 3, 1, 0.5};
