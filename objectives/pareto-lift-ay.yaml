@@ -2,7 +2,10 @@
 # maximised) on the reference kart through the paper's three-phase corner
 # (docs/optimisation.md, "Pareto fronts"): principal structure and rear
 # axle sizes within the regulations, a frame-mass cap.  Run it with
-#   kartopt pareto --run objectives/pareto-lift-ay.yaml --threads 2
+#   kartopt optimize objectives/pareto-lift-ay.yaml --threads 2
+# The lift objective reads the maximum lift height of the inner rear wheel:
+# the lift time in the cornering phase (inner_rear_lift's own value) is
+# saturated, about 1.53 s for every design (docs/optimisation.md).
 name: pareto-lift-ay
 frame: ../frames/paper-kart.yaml
 vehicle: reference-vehicle.yaml
@@ -14,7 +17,10 @@ variables:
   - group: axle
     od_mm: {lower: 40, upper: 50, start: 45}
     t_mm: {lower: 2.9, upper: 4.0, start: 3}
-objective: [inner_rear_lift, peak_lateral_accel]
+objective:
+  - {name: inner_rear_lift, metric: inner_rear_max_lift_m}   # max, m
+  - peak_lateral_accel                                       # max, m/s^2
+pareto: {points: 10}
 constraints:
   - {type: frame_mass, max_kg: 16.5}
   - {type: no_rollover}

@@ -12,6 +12,7 @@
 #include "io/io.h"
 #include "io/yaml_impl.h"
 #include "optim/optim.h"
+#include "optim/pareto.h"
 #include "vehicle/vehicle.h"
 
 /* N m/rad per N mm/deg */
@@ -222,20 +223,56 @@ static ko_status read_switch(ko_problem *p, const ko_ynode *it, ko_ctx *ctx) {
   return ko_problem_add_switch(p, &s, ctx);
 }
 
+/* One objective: a name ("corner_time"), or a mapping {name, metric,
+ * sense} where metric names the evaluator metric a Pareto sweep reads
+ * ("inner_rear_max_lift_m" for inner_rear_lift) and sense (min | max)
+ * overrides the objective's own.  Analytic models: "analytic" (the
+ * function's value) or f1, f2, f3 of the multi-objective functions. */
 static ko_status read_objective(ko_problem *p, const ko_ynode *n, ko_ctx *ctx) {
+  static const char *const keys[] = {"name", "metric", "sense", NULL};
   const char *name;
-  ko_status st = ko_yaml_string(n, &name, ctx);
-  if (st) return st;
-  int k = ko_objective_from_name(name);
-  if (k < 0 || (k == KO_OBJ_ANALYTIC) != (p->model == KO_MODEL_ANALYTIC))
-    return ko_yaml_fail(ctx, n,
-                        "unknown objective '%s' (expected one of: corner_time, "
-                        "inner_rear_lift, peak_lateral_accel, frame_mass%s)",
-                        name, p->model == KO_MODEL_ANALYTIC ? "; analytic models: analytic" : "");
+  ko_status st;
+  ko_ynode nn = *n;
+  if (ko_yaml_is_map(n)) {
+    if ((st = ko_yaml_expect_map(n, keys, ctx))) return st;
+    if ((st = ko_yaml_require(n, "name", &nn, ctx))) return st;
+  }
+  if ((st = ko_yaml_string(&nn, &name, ctx))) return st;
   ko_objective_spec o = {0};
-  o.kind = (ko_objective_kind)k;
+  int multi = p->model == KO_MODEL_ANALYTIC && ko_pareto_analytic_known(p->function);
+  if (multi && (!strcmp(name, "f1") || !strcmp(name, "f2") ||
+                (!strcmp(name, "f3") && !strcmp(p->function, "dtlz2")))) {
+    o.kind = KO_OBJ_ANALYTIC;
+    snprintf(o.metric, sizeof o.metric, "%s", name);
+  } else {
+    int k = ko_objective_from_name(name);
+    if (k < 0 || (k == KO_OBJ_ANALYTIC) != (p->model == KO_MODEL_ANALYTIC) ||
+        (multi && k == KO_OBJ_ANALYTIC))
+      return ko_yaml_fail(ctx, &nn, "unknown objective '%s' (expected one of: %s)", name,
+                          p->model != KO_MODEL_ANALYTIC ? "corner_time, inner_rear_lift, "
+                                                          "peak_lateral_accel, frame_mass"
+                          : !multi                      ? "analytic"
+                          : !strcmp(p->function, "dtlz2") ? "f1, f2, f3"
+                                                          : "f1, f2");
+    o.kind = (ko_objective_kind)k;
+  }
   o.sense = ko_objective_sense(o.kind);
-  pos_of(n, &o.where);
+  pos_of(&nn, &o.where);
+  ko_ynode v;
+  if (ko_yaml_is_map(n) && ko_yaml_get(n, "metric", &v)) {
+    const char *m;
+    if ((st = ko_yaml_string(&v, &m, ctx))) return st;
+    if (!m[0] || strlen(m) >= sizeof o.metric)
+      return ko_yaml_fail(ctx, &v, "a metric name of 1 to %zu characters", sizeof o.metric - 1);
+    snprintf(o.metric, sizeof o.metric, "%s", m);
+    pos_of(&v, &o.where); /* an unknown metric is reported here by the sweep */
+  }
+  if (ko_yaml_is_map(n) && ko_yaml_get(n, "sense", &v)) {
+    static const char *const senses[] = {"min", "max", NULL};
+    int sn;
+    if ((st = ko_yaml_choice(&v, senses, &sn, ctx))) return st;
+    o.sense = sn == 0 ? 1 : -1;
+  }
   return ko_problem_add_objective(p, &o, ctx);
 }
 
@@ -373,7 +410,7 @@ static ko_status read_root(ko_problem *p, const ko_ynode *root, ko_sha256 *h, ko
   static const char *const keys[] = {
       "name", "model", "function", "delay_ms", "fail_above", "frame", "vehicle", "maneuver",
       "maneuvers", "maneuver_settings", "regulations", "variables", "switches", "objective", "constraints",
-      "algorithm", "failure_penalty", "constraint_tol", NULL};
+      "algorithm", "failure_penalty", "constraint_tol", "pareto", NULL};
   ko_status st;
   if ((st = ko_yaml_expect_map(root, keys, ctx))) return st;
   ko_ynode n;
@@ -390,7 +427,8 @@ static ko_status read_root(ko_problem *p, const ko_ynode *root, ko_sha256 *h, ko
   }
   if (p->model == KO_MODEL_ANALYTIC) {
     if ((st = ko_yaml_require(root, "function", &n, ctx))) return st;
-    static const char *const fns[] = {"nlopt_tutorial", "rosenbrock", "sphere", NULL};
+    static const char *const fns[] = {"nlopt_tutorial", "rosenbrock", "sphere", "zdt1",
+                                      "zdt2", "dtlz2", NULL};
     int f;
     if ((st = ko_yaml_choice(&n, fns, &f, ctx))) return st;
     snprintf(p->function, sizeof p->function, "%s", fns[f]);
@@ -463,17 +501,51 @@ static ko_status read_root(ko_problem *p, const ko_ynode *root, ko_sha256 *h, ko
       if ((st = ko_yaml_seq_at(&n, i, &it, ctx)) || (st = read_switch(p, &it, ctx))) return st;
     }
   }
-  /* objective: a name or a list of names (the first drives a single run) */
-  if (ko_yaml_get(root, "objective", &n)) {
+  /* objective: one, or a list of 2-3 (a Pareto sweep) */
+  ko_ynode on;
+  if (ko_yaml_get(root, "objective", &on)) {
+    n = on;
     if (ko_yaml_is_seq(&n)) {
-      if (!ko_yaml_count(&n)) return ko_yaml_fail(ctx, &n, "no objective");
-      for (size_t i = 0; i < ko_yaml_count(&n); i++) {
+      size_t cnt = ko_yaml_count(&n);
+      if (!cnt) return ko_yaml_fail(ctx, &n, "no objective");
+      if (cnt > 3) return ko_yaml_fail(ctx, &n, "at most 3 objectives (a Pareto sweep), not %zu", cnt);
+      for (size_t i = 0; i < cnt; i++) {
         ko_ynode it;
         if ((st = ko_yaml_seq_at(&n, i, &it, ctx)) || (st = read_objective(p, &it, ctx)))
           return st;
       }
+      for (size_t i = 0; i < p->n_objectives; i++)
+        for (size_t j = 0; j < i; j++) {
+          char a[64], b[64];
+          ko_pareto_objective_metric(p, i, a, sizeof a);
+          ko_pareto_objective_metric(p, j, b, sizeof b);
+          if (!strcmp(a, b))
+            return ko_src_fail(ctx, &p->objectives[i].where, "objective '%s' is listed twice", a);
+        }
     } else if ((st = read_objective(p, &n, ctx))) {
       return st;
+    }
+    if (p->n_objectives == 1 && p->model == KO_MODEL_ANALYTIC &&
+        ko_pareto_analytic_known(p->function))
+      return ko_src_fail(ctx, &p->objectives[0].where,
+                         "%s is a multi-objective test function: list 2 or 3 of its "
+                         "objectives (objective: [f1, f2]) for a Pareto sweep",
+                         p->function);
+    if (p->n_objectives == 1 && p->objectives[0].metric[0] &&
+        p->objectives[0].kind != KO_OBJ_ANALYTIC)
+      return ko_src_fail(ctx, &p->objectives[0].where,
+                         "'metric' is read by a Pareto sweep (a list of 2 or 3 objectives); "
+                         "a single run optimises the objective's own value");
+  } else if (p->model == KO_MODEL_ANALYTIC && ko_pareto_analytic_known(p->function)) {
+    /* the function's objectives, all of them */
+    int m = strcmp(p->function, "dtlz2") ? 2 : 3;
+    for (int j = 0; j < m; j++) {
+      ko_objective_spec o = {0};
+      o.kind = KO_OBJ_ANALYTIC;
+      o.sense = 1;
+      snprintf(o.metric, sizeof o.metric, "f%d", j + 1);
+      pos_of(root, &o.where);
+      if ((st = ko_problem_add_objective(p, &o, ctx))) return st;
     }
   } else if (p->model == KO_MODEL_ANALYTIC) {
     ko_objective_spec o = {0};
@@ -494,6 +566,17 @@ static ko_status read_root(ko_problem *p, const ko_ynode *root, ko_sha256 *h, ko
   }
   if ((st = ko_yaml_require(root, "algorithm", &n, ctx))) return st;
   if ((st = read_algorithm(p, &n, ctx))) return st;
+  /* settings of the Pareto sweep */
+  if (ko_yaml_get(root, "pareto", &n)) {
+    static const char *const pkeys[] = {"points", NULL};
+    if ((st = ko_yaml_expect_map(&n, pkeys, ctx))) return st;
+    if (p->n_objectives < 2)
+      return ko_yaml_fail(ctx, &n, "'pareto' settings need a list of 2 or 3 objectives");
+    ko_ynode pn;
+    if (ko_yaml_get(&n, "points", &pn) &&
+        (st = ko_yaml_integer(&pn, 1, 1000, &p->pareto_points, ctx)))
+      return st;
+  }
   if ((st = ko_yaml_opt_number(root, "failure_penalty", 1, KO_Y_ANY, &p->failure_penalty, ctx)) ||
       (st = ko_yaml_opt_number(root, "constraint_tol", 1, KO_Y_NONNEG, &p->constraint_tol, ctx)))
     return st;
