@@ -36,13 +36,13 @@ static int ko_test_checks = 0;
 
 /* A check that also goes into docs/validation.md: as KO_CHECK_CLOSE, and a
  * tab-separated line "validation<TAB>area<TAB>quantity<TAB>got<TAB>reference
- * <TAB>rtol<TAB>source" on stdout that docs/validation.sh collects. */
+ * <TAB>rtol<TAB>source<TAB>atol" on stdout that docs/validation.sh collects. */
 #define KO_VALIDATE(area, quantity, got, want, rtol, atol, source)             \
   do {                                                                          \
     double ko_vg_ = (got), ko_vw_ = (want);                                     \
     KO_CHECK_CLOSE(ko_vg_, ko_vw_, (rtol), (atol));                             \
-    printf("validation\t%s\t%s\t%.10g\t%.10g\t%g\t%s\n", (area), (quantity),  \
-           ko_vg_, ko_vw_, (double)(rtol), (source));                           \
+    printf("validation\t%s\t%s\t%.10g\t%.10g\t%g\t%s\t%g\n", (area),         \
+           (quantity), ko_vg_, ko_vw_, (double)(rtol), (source), (double)(atol));  \
   } while (0)
 
 /* A call returning ko_status must succeed; prints the context's message. */
