@@ -7,8 +7,7 @@
 # the lift time in the cornering phase (inner_rear_lift's own value) is
 # saturated, about 1.53 s for every design (docs/optimisation.md).
 name: pareto-lift-ay
-frame: ../frames/paper-kart.yaml
-vehicle: reference-vehicle.yaml
+frame: reference-kart.yaml
 maneuver: maneuvers/paper-corner.yaml
 variables:
   - group: main

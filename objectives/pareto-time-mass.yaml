@@ -4,8 +4,7 @@
 # the 90 deg, 12 m corner on a 4 ms step.  Run it with
 #   kartopt pareto --run objectives/pareto-time-mass.yaml --threads 2
 name: pareto-time-mass
-frame: ../frames/paper-kart.yaml
-vehicle: reference-vehicle.yaml
+frame: reference-kart.yaml
 maneuver: maneuvers/corner.yaml
 maneuver_settings: {dt_ms: 4, speed_tol_m_per_s: 0.2}
 variables:
