@@ -1,7 +1,9 @@
 /* kartopt pareto: the non-dominated designs of a run database (exports,
  * frame files, plot with the knee point and the original design), the
  * epsilon-constraint sweep of a multi-objective problem (--run, threads,
- * --mpi, --subproblem), and the merge of per-task databases (--merge). */
+ * --mpi, --subproblem), and the merge of per-task databases (--merge).
+ * The sweep (ko_cli_pareto_sweep) and the evaluator factory
+ * (ko_cli_make_evaluator) are shared with kartopt optimize (cli.h). */
 #include <errno.h>
 #include <jansson.h>
 #include <math.h>
