@@ -111,6 +111,7 @@ static ko_status sine_model(const ko_vehicle *veh, const double C[4][4], const k
   ko_status st = ko_sim_create(veh, C, &sim, ctx);
   if (!st) st = ko_sim_run(sim, &m, &met, &h, ctx);
   ko_sim_destroy(&sim);
+  if (!st && !h.n_rows) st = ko_fail(ctx, KO_ERR_INTERNAL, "the sine run recorded no history");
   if (!st && k == 0) {
     out->n = h.n_rows;
     out->t = ko_calloc(ctx, out->n, sizeof(double));
