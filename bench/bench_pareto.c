@@ -13,22 +13,6 @@
 #include "io/io.h"
 #include "optim/optim.h"
 #include "optim/pareto.h"
-#include "vehicle/vehicle.h"
-
-static ko_status make_evaluator(const ko_problem *p, ko_evaluator **ev, ko_ctx *ctx) {
-  if (p->model == KO_MODEL_ANALYTIC)
-    return ko_pareto_analytic_known(p->function) ? ko_pareto_analytic_evaluator_create(p, ev, ctx)
-                                                 : ko_analytic_evaluator_create(p, ev, ctx);
-  ko_frame *frame = NULL;
-  ko_vehicle veh;
-  ko_maneuver man[4];
-  ko_status s = ko_io_read_kart_inputs(p, &frame, &veh, man, ctx);
-  if (s) return s;
-  ko_kart_inputs in = {frame, &veh, man, p->n_maneuvers};
-  s = ko_kart_evaluator_create(p, &in, ev, ctx);
-  ko_frame_destroy(&frame);
-  return s;
-}
 
 static void rm_db(const char *path) {
   char b[600];
@@ -91,7 +75,7 @@ int main(int argc, char **argv) {
       o.n_eps = (size_t)points;
       o.n_threads = k + 1;
       o.subproblem = -1;
-      o.make_evaluator = make_evaluator;
+      o.make_evaluator = ko_problem_evaluator_create;
       ko_pareto_sweep_result res;
       ko_ctx_init(&ctx);
       double t0 = ko_seconds();

@@ -56,12 +56,6 @@ ko_status ko_cli_load_frame_opts(const char *path, const struct ko_io_frame_opti
 struct ko_problem;
 struct ko_evaluator;
 
-/* Evaluator of a problem: the kart model (frame, vehicle and maneuvers read
- * through src/io), the analytic single-objective test functions or the
- * multi-objective ones (zdt1, zdt2, dtlz2).  Caller owns *ev. */
-ko_status ko_cli_make_evaluator(const struct ko_problem *p, struct ko_evaluator **ev,
-                                ko_ctx *ctx);
-
 /* Settings of an epsilon-constraint sweep run from the command line. */
 typedef struct ko_cli_sweep_args {
   const char *db_path;  /* NULL: OUT/run.sqlite */

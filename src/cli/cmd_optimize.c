@@ -264,7 +264,7 @@ int ko_cmd_optimize(int argc, char **argv) {
                "objectives (a Pareto sweep); this one has one");
     goto fail;
   }
-  if (ko_cli_make_evaluator(p, &ev, &ctx)) goto fail;
+  if (ko_problem_evaluator_create(p, &ev, &ctx)) goto fail;
   if (!out_dir) {
     snprintf(outbuf, sizeof outbuf, "results/%s", p->name);
     out_dir = outbuf;

@@ -2,8 +2,7 @@
  * frame files, plot with the knee point and the original design), the
  * epsilon-constraint sweep of a multi-objective problem (--run, threads,
  * --mpi, --subproblem), and the merge of per-task databases (--merge).
- * The sweep (ko_cli_pareto_sweep) and the evaluator factory
- * (ko_cli_make_evaluator) are shared with kartopt optimize (cli.h). */
+ * The sweep (ko_cli_pareto_sweep, cli.h) is shared with kartopt optimize. */
 #include <errno.h>
 #include <jansson.h>
 #include <math.h>
@@ -18,7 +17,6 @@
 #include "io/io.h"
 #include "optim/optim.h"
 #include "optim/pareto.h"
-#include "vehicle/vehicle.h"
 
 const char ko_cmd_pareto_summary[] =
     "Pareto front of a run database (CSV, JSON, frames, plot); --run sweeps, --merge";
@@ -455,26 +453,6 @@ static void print_front(const json_t *res) {
 
 /* ---- the sweep, shared by pareto --run and optimize ------------------------- */
 
-ko_status ko_cli_make_evaluator(const ko_problem *p, ko_evaluator **ev, ko_ctx *ctx) {
-  if (p->model == KO_MODEL_ANALYTIC) {
-    if (ko_pareto_analytic_known(p->function))
-      return ko_pareto_analytic_evaluator_create(p, ev, ctx);
-    return ko_analytic_evaluator_create(p, ev, ctx);
-  }
-  /* the kart model (one per worker thread: every call reads its own inputs;
-   * the evaluator copies the maneuvers) */
-  *ev = NULL;
-  ko_frame *frame = NULL;
-  ko_vehicle veh;
-  ko_maneuver man[4];
-  ko_status s = ko_io_read_kart_inputs(p, &frame, &veh, man, ctx);
-  if (s) return s;
-  ko_kart_inputs in = {frame, &veh, man, p->n_maneuvers};
-  s = ko_kart_evaluator_create(p, &in, ev, ctx);
-  ko_frame_destroy(&frame);
-  return s;
-}
-
 typedef struct run_progress {
   int tty, quiet;
   const char *cmd;
@@ -544,7 +522,7 @@ int ko_cli_pareto_sweep(const ko_problem *p, const ko_cli_sweep_args *a) {
   o.n_threads = (int)threads;
   o.subproblem = a->subproblem;
   o.mpi = a->mpi;
-  o.make_evaluator = ko_cli_make_evaluator;
+  o.make_evaluator = ko_problem_evaluator_create;
   o.objective_metrics = a->objectives;
   o.stop = &stop_flag;
   o.progress = on_progress;

@@ -280,6 +280,13 @@ typedef struct ko_kart_inputs {
 ko_status ko_kart_evaluator_create(const ko_problem *p, const ko_kart_inputs *in,
                                    ko_evaluator **out, ko_ctx *ctx);
 
+/* The evaluator problem p asks for (evaluator.c): the kart model, its frame,
+ * vehicle data and maneuvers read through src/io, or the analytic single- or
+ * multi-objective test functions (nlopt_tutorial, rosenbrock, sphere; zdt1,
+ * zdt2, dtlz2).  Caller owns *ev (ko_evaluator_destroy).  Usable as a
+ * ko_evaluator_factory. */
+ko_status ko_problem_evaluator_create(const ko_problem *p, ko_evaluator **ev, ko_ctx *ctx);
+
 /* Wall time per stage summed over the evaluations (benchmarks). */
 typedef struct ko_kart_timing {
   long long n_evals;    /* evaluator calls */
