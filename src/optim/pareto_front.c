@@ -499,7 +499,7 @@ static ko_status columns(sqlite3 *db, const char *table, const char *skip, char 
   return KO_OK;
 }
 
-static ko_status exec(sqlite3 *db, const char *sql, const char *path, ko_ctx *ctx) {
+ko_status ko_pareto_db_exec(sqlite3 *db, const char *sql, const char *path, ko_ctx *ctx) {
   char *err = NULL;
   if (sqlite3_exec(db, sql, NULL, NULL, &err) != SQLITE_OK) {
     ko_status s = ko_fail(ctx, KO_ERR_IO, "run database %s: %s", path, err ? err : "error");
@@ -514,14 +514,14 @@ static ko_status merge_one(sqlite3 *db, const char *in, long long *added, ko_ctx
   sqlite3_stmt *q = NULL, *ins = NULL;
   char names[2048], values[2048], sql[6000];
   char *attach = sqlite3_mprintf("ATTACH DATABASE %Q AS src", in);
-  s = exec(db, attach, in, ctx);
+  s = ko_pareto_db_exec(db, attach, in, ctx);
   sqlite3_free(attach);
   if (s) return s;
   if (!table_exists(db, "src", "runs") || !table_exists(db, "src", "evaluations")) {
     s = ko_fail_at(ctx, KO_ERR_INPUT, in, 0, 0, NULL, "not a kartopt run database");
     goto out;
   }
-  if ((s = exec(db, "BEGIN IMMEDIATE", in, ctx))) goto out;
+  if ((s = ko_pareto_db_exec(db, "BEGIN IMMEDIATE", in, ctx))) goto out;
   int src_sweeps = table_exists(db, "src", "pareto_sweeps") &&
                    table_exists(db, "src", "pareto_subproblems");
   /* runs, by run key */
@@ -579,21 +579,21 @@ static ko_status merge_one(sqlite3 *db, const char *in, long long *added, ko_ctx
   q = NULL;
   if (src_sweeps) {
     /* sweeps by key, then their sub-problem rows with run ids mapped by run key */
-    if ((s = exec(db,
+    if ((s = ko_pareto_db_exec(db,
                   "INSERT OR IGNORE INTO main.pareto_sweeps (sweep_key, problem_path, objectives, "
                   "senses, n_base_constraints, n_eps, ideal, nadir, status, started, ended) "
                   "SELECT sweep_key, problem_path, objectives, senses, n_base_constraints, n_eps, "
                   "ideal, nadir, status, started, ended FROM src.pareto_sweeps ORDER BY id",
                   in, ctx)))
       goto rollback;
-    if ((s = exec(db,
+    if ((s = ko_pareto_db_exec(db,
                   "UPDATE main.pareto_sweeps SET ideal = (SELECT s.ideal FROM src.pareto_sweeps s "
                   "WHERE s.sweep_key = main.pareto_sweeps.sweep_key), nadir = (SELECT s.nadir FROM "
                   "src.pareto_sweeps s WHERE s.sweep_key = main.pareto_sweeps.sweep_key) WHERE ideal "
                   "IS NULL AND sweep_key IN (SELECT sweep_key FROM src.pareto_sweeps)",
                   in, ctx)))
       goto rollback;
-    if ((s = exec(db,
+    if ((s = ko_pareto_db_exec(db,
                   "INSERT OR IGNORE INTO main.pareto_subproblems (sweep_id, k, kind, objective, eps, "
                   "x0, run_id, status) SELECT ms.id, p.k, p.kind, p.objective, p.eps, p.x0, mr.id, "
                   "p.status FROM src.pareto_subproblems p JOIN src.pareto_sweeps ss ON ss.id = "
@@ -603,7 +603,7 @@ static ko_status merge_one(sqlite3 *db, const char *in, long long *added, ko_ctx
                   in, ctx)))
       goto rollback;
   }
-  s = exec(db, "COMMIT", in, ctx);
+  s = ko_pareto_db_exec(db, "COMMIT", in, ctx);
   if (s) goto rollback;
   goto out;
 rollback:
@@ -631,7 +631,7 @@ ko_status ko_pareto_merge(const char *out_path, const char *const *inputs, size_
     return s;
   }
   sqlite3_busy_timeout(db, 10000);
-  ko_status s = exec(db, ko_pareto_schema, out_path, ctx);
+  ko_status s = ko_pareto_db_exec(db, ko_pareto_schema, out_path, ctx);
   for (size_t i = 0; !s && i < n_inputs; i++) {
     if (!strcmp(inputs[i], out_path)) {
       s = ko_fail(ctx, KO_ERR_USAGE, "merge: input %s is the output database", inputs[i]);

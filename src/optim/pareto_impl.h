@@ -20,6 +20,10 @@ ko_status ko_pareto_front_read(sqlite3 *db, const char *db_path, const long long
                                double constraint_tol, const double *ideal,
                                const double *nadir, ko_pareto_front **out, ko_ctx *ctx);
 
+/* Runs sql on db; a failure is KO_ERR_IO naming the database path and
+ * SQLite's message. */
+ko_status ko_pareto_db_exec(sqlite3 *db, const char *sql, const char *path, ko_ctx *ctx);
+
 /* Normalised hypervolume of min-form points against ideal/nadir, ref 1.1. */
 ko_status ko_pareto_hv_normalised(const double *fmin, size_t n, int m, const double *ideal,
                                   const double *nadir, double *hv, ko_ctx *ctx);

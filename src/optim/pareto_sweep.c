@@ -109,16 +109,6 @@ typedef struct sweep {
   long long sweep_id;
 } sweep;
 
-static ko_status sweep_exec(sqlite3 *db, const char *sql, const char *path, ko_ctx *ctx) {
-  char *err = NULL;
-  if (sqlite3_exec(db, sql, NULL, NULL, &err) != SQLITE_OK) {
-    ko_status s = ko_fail(ctx, KO_ERR_IO, "run database %s: %s", path, err ? err : "error");
-    sqlite3_free(err);
-    return s;
-  }
-  return KO_OK;
-}
-
 static char *json_vec(const double *v, size_t n) {
   json_t *a = json_array();
   for (size_t i = 0; i < n; i++) json_array_append_new(a, isfinite(v[i]) ? json_real(v[i]) : json_null());
@@ -342,7 +332,7 @@ static ko_status run_phase(sweep *S, sqlite3 *sdb, ko_rundb *rdb, size_t n, ko_c
              "UPDATE pareto_subproblems SET status = '%s' WHERE sweep_id = %lld AND k = %zu",
              T->status || T->failed ? "failed" : T->interrupted ? "interrupted" : "done",
              S->sweep_id, T->k);
-    sweep_exec(sdb, sql, S->opt->db_path, ctx);
+    ko_pareto_db_exec(sdb, sql, S->opt->db_path, ctx);
   }
   if (s && s != KO_ERR_INTERRUPTED) {
     /* a sub-problem that could not run at all (bad database, out of memory)
@@ -515,8 +505,8 @@ ko_status ko_pareto_sweep_run(const ko_problem *p, const ko_pareto_sweep_options
     goto done;
   }
   sqlite3_busy_timeout(sdb, 10000);
-  if ((s = sweep_exec(sdb, "PRAGMA journal_mode=WAL", dbp, ctx))) goto done;
-  if ((s = sweep_exec(sdb, ko_pareto_schema, dbp, ctx))) goto done;
+  if ((s = ko_pareto_db_exec(sdb, "PRAGMA journal_mode=WAL", dbp, ctx))) goto done;
+  if ((s = ko_pareto_db_exec(sdb, ko_pareto_schema, dbp, ctx))) goto done;
   if ((s = begin_sweep(&S, sdb, ctx))) goto done;
   out->sweep_id = S.sweep_id;
 
@@ -594,7 +584,7 @@ ko_status ko_pareto_sweep_run(const ko_problem *p, const ko_pareto_sweep_options
     char *ji = json_vec(S.ideal, (size_t)m), *jn = json_vec(S.nadir, (size_t)m);
     char *sql = sqlite3_mprintf("UPDATE pareto_sweeps SET ideal = %Q, nadir = %Q WHERE id = %lld",
                                 ji, jn, S.sweep_id);
-    s = sweep_exec(sdb, sql, dbp, ctx);
+    s = ko_pareto_db_exec(sdb, sql, dbp, ctx);
     sqlite3_free(sql);
     free(ji);
     free(jn);
@@ -646,7 +636,7 @@ ko_status ko_pareto_sweep_run(const ko_problem *p, const ko_pareto_sweep_options
   }
 
 finish:
-  sweep_exec(sdb, out->interrupted ? "UPDATE pareto_sweeps SET status = 'interrupted'"
+  ko_pareto_db_exec(sdb, out->interrupted ? "UPDATE pareto_sweeps SET status = 'interrupted'"
                                    : "UPDATE pareto_sweeps SET status = 'done', ended = "
                                      "strftime('%Y-%m-%dT%H:%M:%fZ','now')",
              dbp, ctx);
