@@ -12,15 +12,7 @@
 #include "fem/fem.h"
 #include "io/io.h"
 
-static int cmp_d(const void *a, const void *b) {
-  double x = *(const double *)a, y = *(const double *)b;
-  return x < y ? -1 : x > y;
-}
-
-static double median(double *v, int n) {
-  qsort(v, (size_t)n, sizeof *v, cmp_d);
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
+#include "bench_util.h"
 
 /* least-squares slope of log y against log x */
 static double slope(const double *x, const double *y, int n) {
@@ -96,10 +88,10 @@ int main(int argc, char **argv) {
       d[r] = ko_seconds() - t0;
     }
     dofs[s] = (double)ko_fem_n_free(fem);
-    ta[s] = median(a, runs);
-    tf[s] = median(b, runs);
-    ts[s] = median(c, runs);
-    tc[s] = have_c ? median(d, runs) : NAN;
+    ta[s] = ko_bench_median(a, runs);
+    tf[s] = ko_bench_median(b, runs);
+    ts[s] = ko_bench_median(c, runs);
+    tc[s] = have_c ? ko_bench_median(d, runs) : NAN;
     printf("%8.4f %8zu %8.0f %12.3f %12.3f %12.3f %14.3f %5d\n", scales[s], f->n_nodes, dofs[s],
            1e3 * ta[s], 1e3 * tf[s], 1e3 * ts[s], 1e3 * tc[s], runs);
     fflush(stdout);
@@ -140,8 +132,8 @@ int main(int argc, char **argv) {
     reuse[r] = t1 - t0;
     scratch[r] = t2 - t1;
   }
-  double mr = median(reuse, NR), ms = median(scratch, NR);
-  double minr = reuse[0], mins = scratch[0]; /* sorted by median() */
+  double mr = ko_bench_median(reuse, NR), ms = ko_bench_median(scratch, NR);
+  double minr = reuse[0], mins = scratch[0]; /* sorted by ko_bench_median() */
   printf("condensation per call on the reference mesh (%zu DOFs, median of %d):\n",
          ko_condenser_n_free(cd), NR);
   printf("  reused symbolic analysis (ko_condenser_run) %.3f ms = %.0f calls/s\n", 1e3 * mr,

@@ -16,15 +16,7 @@
 #include "fem/fem.h"
 #include "io/io.h"
 
-static int cmp_double(const void *a, const void *b) {
-  double x = *(const double *)a, y = *(const double *)b;
-  return (x > y) - (x < y);
-}
-
-static double median(double *t, int n) {
-  qsort(t, (size_t)n, sizeof *t, cmp_double);
-  return n % 2 ? t[n / 2] : 0.5 * (t[n / 2 - 1] + t[n / 2]);
-}
+#include "bench_util.h"
 
 static int fail(const char *what, const ko_ctx *ctx) {
   char buf[2048];
@@ -75,7 +67,7 @@ int main(int argc, char **argv) {
       if (ko_modes_compute(f, &mo, &m, &ctx)) return fail("modes", &ctx);
       t[r] = ko_seconds() - t0;
     }
-    double tm = median(t, nr);
+    double tm = ko_bench_median(t, nr);
     if (s == 0) t_ref = tm;
     printf("%-10s %8zu %8zu %12.4f %10.2f %10.3f %10.3f\n", labels[s], f->n_nodes, m->n_free, tm,
            tm / t_ref, m->f_Hz[m->n_rigid], m->f_Hz[m->n - 1]);
@@ -142,7 +134,7 @@ int main(int argc, char **argv) {
     double d = fabs(e->lambda[k] - w[k]);
     dmax = fmax(dmax, k < 6 ? d / scale : d / w[k]); /* rigid: relative to the largest */
   }
-  double mta = median(ta, runs < 16 ? runs : 16), mtd = median(td, druns), mtx = median(tx, druns);
+  double mta = ko_bench_median(ta, runs < 16 ? runs : 16), mtd = ko_bench_median(td, druns), mtx = ko_bench_median(tx, druns);
   printf("\nreference model, %d DOFs, lowest %d eigenpairs (6 rigid + 20 elastic):\n", n, nev);
   printf("  ARPACK shift-invert + CHOLMOD LDL' %10.4f s  (%d OP applications)\n", mta, e->n_op);
   printf("  LAPACK dsygvd (dense, all pairs)   %10.4f s  ratio dense/ARPACK %.1f\n", mtd,

@@ -19,16 +19,10 @@
 #include "optim/optim.h"
 #include "vehicle/vehicle.h"
 
+#include "bench_util.h"
+
 enum { RUNS = 5 };
 
-static int cmp_d(const void *a, const void *b) {
-  double x = *(const double *)a, y = *(const double *)b;
-  return x < y ? -1 : x > y;
-}
-static double median(double *v, int n) {
-  qsort(v, (size_t)n, sizeof *v, cmp_d);
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 /* CPU seconds of this process: on a machine shared with other jobs the wall
  * clock measures the neighbours too; both are printed. */
 static double cpu_seconds(void) {
@@ -183,11 +177,11 @@ int main(int argc, char **argv) {
       unlink(f);
     }
   }
-  double ar = median(asm_r, RUNS), fr = median(fac_r, RUNS), sr = median(sol_r, RUNS);
-  double an = median(asm_n, RUNS), fn = median(fac_n, RUNS), sn = median(sol_n, RUNS);
-  double cr = median(cond_r, RUNS), cn = median(cond_n, RUNS), simw = median(sim_t, RUNS);
-  double simm = median(sim_c, RUNS);
-  double dbm = median(db_t, RUNS);
+  double ar = ko_bench_median(asm_r, RUNS), fr = ko_bench_median(fac_r, RUNS), sr = ko_bench_median(sol_r, RUNS);
+  double an = ko_bench_median(asm_n, RUNS), fn = ko_bench_median(fac_n, RUNS), sn = ko_bench_median(sol_n, RUNS);
+  double cr = ko_bench_median(cond_r, RUNS), cn = ko_bench_median(cond_n, RUNS), simw = ko_bench_median(sim_t, RUNS);
+  double simm = ko_bench_median(sim_c, RUNS);
+  double dbm = ko_bench_median(db_t, RUNS);
   printf("\nstage (per evaluation, ms; the first three wall time from the FEM's own\n"
          "counters, the rest CPU time of this process)  symbolic reused   rebuilt   ratio\n");
   printf("  assembly (+ pattern/symbolic)      %10.3f   %10.3f   %5.2f\n", ar * 1e3, an * 1e3, an / ar);
@@ -247,7 +241,7 @@ int main(int argc, char **argv) {
            man[0].speed_tol_m_per_s, ne);
     printf("  %.2f evaluations/s wall, %.2f per CPU second (median of %d x %d); per evaluation: condensation %.3f ms "
            "(%lld symbolic builds), static cases %.3f ms, simulation %.1f ms; %lld failed\n",
-           median(rate, RUNS), median(crate, RUNS), RUNS, ne, 1e3 * t1.condense_s / ncalls, t1.n_symbolic,
+           ko_bench_median(rate, RUNS), ko_bench_median(crate, RUNS), RUNS, ne, 1e3 * t1.condense_s / ncalls, t1.n_symbolic,
            1e3 * t1.static_s / ncalls, 1e3 * t1.simulate_s / ncalls, failed);
     free(x);
     free(out.constraints);

@@ -14,6 +14,8 @@
 #include "optim/optim.h"
 #include "optim/pareto.h"
 
+#include "bench_util.h"
+
 static void rm_db(const char *path) {
   char b[600];
   remove(path);
@@ -21,11 +23,6 @@ static void rm_db(const char *path) {
   remove(b);
   snprintf(b, sizeof b, "%s-shm", path);
   remove(b);
-}
-
-static int cmp_d(const void *a, const void *b) {
-  double x = *(const double *)a, y = *(const double *)b;
-  return (x > y) - (x < y);
 }
 
 int main(int argc, char **argv) {
@@ -106,9 +103,7 @@ int main(int argc, char **argv) {
       fflush(stdout);
     }
   if (ok) {
-    qsort(t[0], (size_t)runs, sizeof(double), cmp_d);
-    qsort(t[1], (size_t)runs, sizeof(double), cmp_d);
-    double m1 = t[0][runs / 2], m2 = t[1][runs / 2];
+    double m1 = ko_bench_median(t[0], runs), m2 = ko_bench_median(t[1], runs);
     printf("evaluations per sweep: %lld\n", evals);
     printf("median wall time, 1 thread : %.3f s (%.1f evaluations/s)\n", m1, (double)evals / m1);
     printf("median wall time, 2 threads: %.3f s (%.1f evaluations/s)\n", m2, (double)evals / m2);

@@ -14,15 +14,7 @@
 #include "io/io.h"
 #include "vehicle/vehicle.h"
 
-static int cmp(const void *a, const void *b) {
-  double x = *(const double *)a, y = *(const double *)b;
-  return x < y ? -1 : x > y;
-}
-
-static double median(double *v, int n) {
-  qsort(v, (size_t)n, sizeof *v, cmp);
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
+#include "bench_util.h"
 
 /* Median compute seconds of runs of m; *iters the loop iterations. */
 static double time_run(ko_sim *sim, const ko_maneuver *m, int runs, ko_metrics *met) {
@@ -35,7 +27,7 @@ static double time_run(ko_sim *sim, const ko_maneuver *m, int runs, ko_metrics *
     t[i] = ko_seconds() - t0;
     if (st) fprintf(stderr, "  run failed: %s\n", ctx.message);
   }
-  return median(t, runs);
+  return ko_bench_median(t, runs);
 }
 
 int main(int argc, char **argv) {
@@ -119,7 +111,7 @@ int main(int argc, char **argv) {
       }
       tk[r] = (ko_seconds() - t0) / n;
     }
-    double tlt = median(tk, runs);
+    double tlt = ko_bench_median(tk, runs);
     for (int r = 0; r < runs; r++) {
       double t0 = ko_seconds();
       for (int i = 0; i < n; i++) {
@@ -129,7 +121,7 @@ int main(int argc, char **argv) {
       }
       tk[r] = (ko_seconds() - t0) / n;
     }
-    double tt = median(tk, runs);
+    double tt = ko_bench_median(tk, runs);
     printf("  kernels: load-transfer solve %.0f ns, Magic Formula tire %.0f ns (checksum %g)\n",
            tlt * 1e9, tt * 1e9, acc > 0 ? 1.0 : 0.0);
     printf("  one RK4 step = 4 evaluations x (%.2f loops x (solve + 4 tires)) = %.0f ns of "
