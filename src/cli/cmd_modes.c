@@ -81,12 +81,9 @@ int ko_cmd_modes(int argc, char **argv) {
     return ko_cli_fail("modes", &ctx);
   }
   /* the paper's targets: first bending, first and second twisting */
-  double first_bend = NAN, twist[2] = {NAN, NAN};
-  size_t n_twist = 0;
-  for (size_t k = m->n_rigid; k < m->n; k++) {
-    if (m->type[k] == KO_MODE_BENDING && isnan(first_bend)) first_bend = m->f_Hz[k];
-    if (m->type[k] == KO_MODE_TWISTING && n_twist < 2) twist[n_twist++] = m->f_Hz[k];
-  }
+  double first_bend = ko_modes_nth_Hz(m, KO_MODE_BENDING, 1);
+  double twist[2] = {ko_modes_nth_Hz(m, KO_MODE_TWISTING, 1),
+                     ko_modes_nth_Hz(m, KO_MODE_TWISTING, 2)};
   int rc = 0;
   if (m->n_rigid != 6)
     fprintf(stderr,

@@ -68,16 +68,12 @@ static ko_status modes(const ko_frame *f, modes_summary *out, ko_ctx *ctx) {
   ko_modes *m = NULL;
   ko_status st = ko_modes_compute(f, &mo, &m, ctx);
   if (st) return st;
-  out->bending = out->twisting = out->twisting2 = NAN;
+  out->bending = ko_modes_nth_Hz(m, KO_MODE_BENDING, 1);
+  out->twisting = ko_modes_nth_Hz(m, KO_MODE_TWISTING, 1);
+  out->twisting2 = ko_modes_nth_Hz(m, KO_MODE_TWISTING, 2);
   out->n_to_350 = 0;
-  for (size_t k = m->n_rigid; k < m->n; k++) {
+  for (size_t k = m->n_rigid; k < m->n; k++)
     if (m->f_Hz[k] <= 350) out->n_to_350++;
-    if (m->type[k] == KO_MODE_BENDING && isnan(out->bending)) out->bending = m->f_Hz[k];
-    if (m->type[k] == KO_MODE_TWISTING) {
-      if (isnan(out->twisting)) out->twisting = m->f_Hz[k];
-      else if (isnan(out->twisting2)) out->twisting2 = m->f_Hz[k];
-    }
-  }
   ko_modes_destroy(&m);
   return KO_OK;
 }

@@ -26,10 +26,8 @@ static ko_status first_modes(const ko_frame *f, size_t count, double *bend, doub
   ko_status st = ko_modes_compute(f, &mo, &m, ctx);
   *bend = *twist = NAN;
   if (st) return st;
-  for (size_t k = m->n_rigid; k < m->n; k++) {
-    if (m->type[k] == KO_MODE_BENDING && isnan(*bend)) *bend = m->f_Hz[k];
-    if (m->type[k] == KO_MODE_TWISTING && isnan(*twist)) *twist = m->f_Hz[k];
-  }
+  *bend = ko_modes_nth_Hz(m, KO_MODE_BENDING, 1);
+  *twist = ko_modes_nth_Hz(m, KO_MODE_TWISTING, 1);
   ko_modes_destroy(&m);
   return KO_OK;
 }

@@ -473,6 +473,9 @@ typedef struct ko_modes {
 ko_status ko_modes_compute(const ko_frame *f, const ko_modes_options *opt, ko_modes **out,
                            ko_ctx *ctx);
 void ko_modes_destroy(ko_modes **m);
+/* Frequency (Hz) of the nth (1-based) elastic mode of type t, NAN if m has
+ * fewer. */
+double ko_modes_nth_Hz(const ko_modes *m, ko_mode_type t, size_t nth);
 
 /* Accelerance by modal superposition (docs/modes.md):
  *   A(w) = sum_k -w^2 phi_k(r) phi_k(e) / (w_k^2 - w^2 + 2 i zeta w_k w)

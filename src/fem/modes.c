@@ -478,6 +478,12 @@ const char *ko_mode_type_name(ko_mode_type t) {
   return "unknown";
 }
 
+double ko_modes_nth_Hz(const ko_modes *m, ko_mode_type t, size_t nth) {
+  for (size_t k = m->n_rigid; k < m->n; k++)
+    if (m->type[k] == t && --nth == 0) return m->f_Hz[k];
+  return NAN;
+}
+
 void ko_modes_destroy(ko_modes **m) {
   if (!m || !*m) return;
   ko_free((*m)->lambda);
