@@ -136,24 +136,16 @@ static ko_status write_csv(const char *path, const ko_history *h, ko_ctx *ctx) {
   return st;
 }
 
-/* Column ch of the history, scaled, in a new array. */
-static double *channel(const ko_history *h, int ch, double scale, ko_ctx *ctx) {
-  double *v = ko_calloc(ctx, h->n_rows ? h->n_rows : 1, sizeof *v);
-  if (v)
-    for (size_t r = 0; r < h->n_rows; r++) v[r] = h->data[r * KO_H_NCOLS + ch] * scale;
-  return v;
-}
-
 static ko_status write_plots(const char *dir, const ko_history *h, const ko_maneuver *man,
                              ko_ctx *ctx) {
   char path[4200];
   ko_status st = KO_OK;
   size_t n = h->n_rows;
-  double *t = channel(h, KO_H_T, 1, ctx), *ay = channel(h, KO_H_AY, 1 / KO_G_M_PER_S2, ctx),
-         *r = channel(h, KO_H_R, 1 / KO_DEG, ctx), *x = channel(h, KO_H_X, 1, ctx),
-         *y = channel(h, KO_H_Y, 1, ctx);
-  double *fz[4] = {channel(h, KO_H_FZ1, 1, ctx), channel(h, KO_H_FZ2, 1, ctx),
-                   channel(h, KO_H_FZ3, 1, ctx), channel(h, KO_H_FZ4, 1, ctx)};
+  double *t = ko_history_column(h, KO_H_T, 1, ctx), *ay = ko_history_column(h, KO_H_AY, 1 / KO_G_M_PER_S2, ctx),
+         *r = ko_history_column(h, KO_H_R, 1 / KO_DEG, ctx), *x = ko_history_column(h, KO_H_X, 1, ctx),
+         *y = ko_history_column(h, KO_H_Y, 1, ctx);
+  double *fz[4] = {ko_history_column(h, KO_H_FZ1, 1, ctx), ko_history_column(h, KO_H_FZ2, 1, ctx),
+                   ko_history_column(h, KO_H_FZ3, 1, ctx), ko_history_column(h, KO_H_FZ4, 1, ctx)};
   ko_plot_span *spans = ko_calloc(ctx, n / 2 + 2, sizeof *spans);
   double *edge = NULL;
   if (!t || !ay || !r || !x || !y || !fz[0] || !fz[1] || !fz[2] || !fz[3] || !spans) {

@@ -213,13 +213,6 @@ static ko_status write_tables(const char *dir, const ko_compare_row *rows, size_
   return err ? ko_fail(ctx, KO_ERR_IO, "cannot write the tables in %s", dir) : KO_OK;
 }
 
-/* Column ch of a history times scale (new array, n_rows entries). */
-static double *column(const ko_history *h, int ch, double scale, ko_ctx *ctx) {
-  double *v = ko_calloc(ctx, h->n_rows ? h->n_rows : 1, sizeof *v);
-  for (size_t r = 0; v && r < h->n_rows; r++) v[r] = h->data[r * KO_H_NCOLS + ch] * scale;
-  return v;
-}
-
 enum { KO_CMP_MAX = 16 };
 
 static ko_status write_plots(const char *dir, const ko_compare_row *rows, size_t n,
@@ -233,11 +226,11 @@ static ko_status write_plots(const char *dir, const ko_compare_row *rows, size_t
   for (size_t i = 0; i < n; i++) {
     const ko_history *h = &rows[i].hist;
     int inner = ko_compare_inner_rear(h, man);
-    t[i] = column(h, KO_H_T, 1, ctx);
-    ay[i] = column(h, KO_H_AY, 1 / KO_G_M_PER_S2, ctx);
-    fz[i] = column(h, inner == KO_RL ? KO_H_FZ3 : KO_H_FZ4, 1, ctx);
-    x[i] = column(h, KO_H_X, 1, ctx);
-    y[i] = column(h, KO_H_Y, 1, ctx);
+    t[i] = ko_history_column(h, KO_H_T, 1, ctx);
+    ay[i] = ko_history_column(h, KO_H_AY, 1 / KO_G_M_PER_S2, ctx);
+    fz[i] = ko_history_column(h, inner == KO_RL ? KO_H_FZ3 : KO_H_FZ4, 1, ctx);
+    x[i] = ko_history_column(h, KO_H_X, 1, ctx);
+    y[i] = ko_history_column(h, KO_H_Y, 1, ctx);
     if (!t[i] || !ay[i] || !fz[i] || !x[i] || !y[i]) { st = ctx->status; goto done; }
     s_ay[i] = (ko_plot_series){rows[i].label, t[i], ay[i], h->n_rows, KO_PLOT_LINE};
     s_fz[i] = (ko_plot_series){rows[i].label, t[i], fz[i], h->n_rows, KO_PLOT_LINE};

@@ -21,6 +21,12 @@ void ko_history_free(ko_history *h) {
   memset(h, 0, sizeof *h);
 }
 
+double *ko_history_column(const ko_history *h, int ch, double scale, ko_ctx *ctx) {
+  double *v = ko_calloc(ctx, h->n_rows ? h->n_rows : 1, sizeof *v);
+  for (size_t r = 0; v && r < h->n_rows; r++) v[r] = h->data[r * KO_H_NCOLS + ch] * scale;
+  return v;
+}
+
 ko_status ko_hist_append(ko_history *h, double t, const double *x, const ko_command *cmd,
                          const ko_eval *ev, const ko_track_pos *tp, ko_ctx *ctx) {
   if (h->n_rows == h->cap_rows) {

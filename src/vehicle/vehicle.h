@@ -330,6 +330,9 @@ typedef struct ko_history {
   size_t n_rows, cap_rows;
 } ko_history;
 void ko_history_free(ko_history *h); /* frees data, zeroes the struct */
+/* Channel ch of h times scale, in a new array of n_rows entries (caller
+ * frees with ko_free); NULL and KO_ERR_NOMEM in ctx when out of memory. */
+double *ko_history_column(const ko_history *h, int ch, double scale, ko_ctx *ctx);
 
 /* ----- The simulation workspace ----- */
 typedef struct ko_sim ko_sim;
