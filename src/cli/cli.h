@@ -30,6 +30,9 @@ struct ko_static_result;
 ko_status ko_cli_write_vtk(const char *path, const ko_frame *f,
                            const struct ko_static_result *res, ko_ctx *ctx);
 
+/* The file name of path without its directory and extension ("paper-kart"). */
+void ko_cli_file_stem(const char *path, char *out, size_t size);
+
 /* 1 when path names Nastran bulk data (.bdf or .dat, any case). */
 int ko_cli_is_bdf_path(const char *path);
 

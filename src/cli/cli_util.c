@@ -109,6 +109,13 @@ static int has_suffix(const char *s, const char *suffix) {
   return 1;
 }
 
+void ko_cli_file_stem(const char *path, char *out, size_t size) {
+  const char *b = strrchr(path, '/');
+  snprintf(out, size, "%s", b ? b + 1 : path);
+  char *dot = strrchr(out, '.');
+  if (dot && dot != out) *dot = '\0';
+}
+
 int ko_cli_is_bdf_path(const char *path) {
   return has_suffix(path, ".bdf") || has_suffix(path, ".dat");
 }

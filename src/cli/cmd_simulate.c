@@ -224,13 +224,6 @@ done:
   return st;
 }
 
-static void base_name(const char *path, char *out, size_t size) {
-  const char *b = strrchr(path, '/');
-  snprintf(out, size, "%s", b ? b + 1 : path);
-  char *dot = strrchr(out, '.');
-  if (dot && dot != out) *dot = '\0';
-}
-
 int ko_cmd_simulate(int argc, char **argv) {
   const char *frame_path = NULL, *man_path = NULL, *out_dir = NULL;
   int as_json = 0, plots = 1, paper = -1, lag = -1;
@@ -293,7 +286,7 @@ int ko_cmd_simulate(int argc, char **argv) {
   if (paper >= 0) man.sim.paper_mode = paper;
   if (lag >= 0) man.sim.lag = lag;
   char fname[KO_NAME_MAX * 2], dir[4096];
-  base_name(frame_path, fname, sizeof fname);
+  ko_cli_file_stem(frame_path, fname, sizeof fname);
   if (out_dir)
     snprintf(dir, sizeof dir, "%s", out_dir);
   else

@@ -9,13 +9,6 @@
 #include "cli/cli.h"
 #include "io/io.h"
 
-static void label_of(const char *path, char *out, size_t size) {
-  const char *b = strrchr(path, '/');
-  snprintf(out, size, "%s", b ? b + 1 : path);
-  char *dot = strrchr(out, '.');
-  if (dot && dot != out) *dot = '\0';
-}
-
 /* First bending and twisting frequencies of the bare free-free frame. */
 static ko_status first_modes(const ko_frame *f, size_t count, double *bend, double *twist,
                              ko_ctx *ctx) {
@@ -50,7 +43,7 @@ static ko_status run_one(const char *path, const ko_maneuver *man,
   ko_vehicle veh;
   ko_sim *sim = NULL;
   snprintf(row->path, sizeof row->path, "%s", path);
-  label_of(path, row->label, sizeof row->label);
+  ko_cli_file_stem(path, row->label, sizeof row->label);
   ko_status st = ko_cli_load_frame(path, &frame, ctx);
   if (!st) st = ko_io_read_vehicle(path, frame, &veh, ctx);
   if (!st) st = ko_fem_condense(frame, &row->hc, ctx);
