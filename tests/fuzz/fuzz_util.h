@@ -25,7 +25,7 @@
 
 #include "core/core.h"
 
-static char ko_fuzz_root[32];    /* the private directory */
+static char ko_fuzz_root[512];   /* the private directory */
 static char ko_fuzz_input[4096]; /* the file each input is written to */
 
 /* Removes the private directory: the links and the input in in/, then the
@@ -64,11 +64,17 @@ static void ko_fuzz_link_entries(const char *dir, const char *src) {
   closedir(d);
 }
 
-/* Makes the private directory and sets ko_fuzz_input to in/NAME.  Aborts
- * (a harness failure, not a finding) when the directory cannot be made. */
+/* Makes the private directory under $TMPDIR (/tmp when unset or not an
+ * absolute path) and sets ko_fuzz_input to in/NAME.  Each input is written
+ * and truncated there once per execution, so a memory file system (run.sh
+ * picks /dev/shm) spares the disk file system's flush on every rewrite.
+ * Aborts (a harness failure, not a finding) when the directory cannot be
+ * made. */
 static void ko_fuzz_setup(const char *name) {
   char dir[4096], src[4096];
-  snprintf(ko_fuzz_root, sizeof ko_fuzz_root, "/tmp/kartopt-fuzz-XXXXXX");
+  const char *tmp = getenv("TMPDIR");
+  if (!tmp || tmp[0] != '/' || strlen(tmp) > 400) tmp = "/tmp";
+  snprintf(ko_fuzz_root, sizeof ko_fuzz_root, "%s/kartopt-fuzz-XXXXXX", tmp);
   if (!mkdtemp(ko_fuzz_root)) abort();
   atexit(ko_fuzz_cleanup);
   snprintf(dir, sizeof dir, "%s/in", ko_fuzz_root);

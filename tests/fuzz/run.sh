@@ -33,6 +33,10 @@ seeds() {
   esac
 }
 
+# The targets write each input to a file (fuzz_util.h): on a memory file
+# system when there is one, unless TMPDIR names another place.
+if [ -z "${TMPDIR:-}" ] && [ -d /dev/shm ] && [ -w /dev/shm ]; then export TMPDIR=/dev/shm; fi
+
 fail=0
 for t in "${targets[@]}"; do
   exe="$build/tests/fuzz/fuzz_$t"
