@@ -13,7 +13,7 @@ runs=${1:-10000000}
 [ $# -gt 0 ] && shift
 build=$top/build-fuzz
 if [ ! -f "$build/CMakeCache.txt" ]; then
-  CC=clang cmake -S "$top" -B "$build" -DCMAKE_BUILD_TYPE=Debug -DKO_FUZZ=ON -DKO_MPI=OFF >/dev/null
+  CC=clang cmake -S "$top" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DKO_FUZZ=ON -DKO_MPI=OFF >/dev/null
 fi
 cmake --build "$build" -j "${KO_FUZZ_JOBS:-2}" --target fuzz >/dev/null
 seconds=${KO_FUZZ_SECONDS:-0}

@@ -22,7 +22,12 @@
  * - libfyaml 0.7.12's fy_atom_is_number and fy_atom_format_text return
  *   before releasing their atom iterator's heap chunks (docs/libfyaml.md 4);
  *   only leaks allocated under these two functions are suppressed, so a
- *   document kartopt failed to destroy is still reported. */
+ *   document kartopt failed to destroy is still reported.  These two match
+ *   only when the stack is unwound through libfyaml (valgrind, or
+ *   ASAN_OPTIONS=fast_unwind_on_malloc=0): the default frame-pointer
+ *   unwinder stops in libfyaml, which is built without frame pointers.  The
+ *   input that reaches the leak, a single-quoted key holding '', is refused
+ *   before libfyaml makes its text (src/io/yaml.c). */
 const char *__lsan_default_suppressions(void);
 const char *__lsan_default_suppressions(void) {
   return "leak:libfontconfig.so\nleak:libcairo.so\nleak:libpango\n"

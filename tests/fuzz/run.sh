@@ -50,7 +50,10 @@ for t in "${targets[@]}"; do
   speed=$(sed -n 's/^stat::average_exec_per_sec: *//p' "$log" | tail -1)
   cov=$(grep -oE 'cov: [0-9]+ ft: [0-9]+' "$log" | tail -1)
   seed=$(sed -n 's/^INFO: Seed: *//p' "$log" | head -1)
-  if [ "$rc" -ne 0 ]; then
+  if [ "$rc" -eq 72 ]; then # libFuzzer's -interrupted_exitcode: SIGINT or SIGTERM
+    echo "fuzz $t: interrupted after ${execs:-?} executions, seed ${seed:-?}, ${cov:-cov ?} (no finding; log $log)"
+    fail=1
+  elif [ "$rc" -ne 0 ]; then
     echo "fuzz $t: FINDING (exit $rc) after ${execs:-?} executions, seed ${seed:-?}; input in $art, log $log"
     # the report from its first line, then the input as libFuzzer wrote it
     sed -n '/^==[0-9]*==ERROR\|runtime error\|^ALARM\|out-of-memory/,$p' "$log" |
