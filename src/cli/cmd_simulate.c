@@ -78,6 +78,8 @@ static json_t *metrics_json(const ko_metrics *m, const ko_maneuver *man, const c
     json_object_set_new(o, "corner_speed_m_per_s", num(m->corner_speed_m_per_s));
     json_object_set_new(o, "corner_speed_at_bracket", json_boolean(m->corner_speed_at_bracket));
     json_object_set_new(o, "corner_speed_limit_m_per_s", num(m->corner_speed_limit_m_per_s));
+    json_object_set_new(o, "corner_speed_limit_bracket_m_per_s",
+                        num(m->corner_speed_limit_bracket_m_per_s));
     json_object_set_new(o, "corner_speed_at_limit", json_boolean(m->corner_speed_at_limit));
     json_object_set_new(o, "edge_margin_m", num(m->edge_margin_m));
     json_object_set_new(o, "max_track_offset_m", num(m->max_track_offset_m));
@@ -328,8 +330,8 @@ int ko_cmd_simulate(int argc, char **argv) {
              met.corner_speed_at_bracket ? " (bracket top)" : "", met.corner_time_s,
              met.max_track_offset_m, met.edge_margin_m, met.n_runs);
     if (man.kind == KO_MANEUVER_CORNER && isfinite(met.corner_speed_limit_m_per_s))
-      printf("  corner speed limit %.5f m/s (the edge margin's root)%s\n",
-             met.corner_speed_limit_m_per_s,
+      printf("  corner speed limit %.5f m/s (the edge margin's root, in a bracket of %.2g "
+             "m/s)%s\n", met.corner_speed_limit_m_per_s, met.corner_speed_limit_bracket_m_per_s,
              met.corner_speed_at_limit ? ": the time still falls there" : "");
     if (man.kind == KO_MANEUVER_CIRCLE)
       printf("  understeer gradient %.3f deg/g, max lateral acceleration %.3f g\n",

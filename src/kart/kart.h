@@ -79,6 +79,9 @@ double ko_kart_steady_lateral_accel(const ko_kart_sample *r);
      KO_KART_SIM(r, corner_speed_m_per_s))                                                  \
   XX(CORNER_SPEED_LIMIT, "corner_speed_limit", "corner_speed_limit_m_per_s", "m/s", 0,      \
      KO_KART_SIM(r, corner_speed_limit_m_per_s))                                            \
+  XX(CORNER_SPEED_LIMIT_BRACKET, "corner_speed_limit_bracket",                              \
+     "corner_speed_limit_bracket_m_per_s", "m/s", 0,                                        \
+     KO_KART_SIM(r, corner_speed_limit_bracket_m_per_s))                                    \
   XX(CORNER_RUNS, "corner_runs", "corner_runs_count", "runs", 0,                            \
      (r->met ? (double)r->met->n_runs : NAN))                                               \
   XX(INNER_REAR_LIFT, "inner_rear_lift", "inner_rear_lift_time_s", "s", -1,                 \

@@ -81,6 +81,7 @@ void ko_met_begin(ko_metrics *met, ko_met_acc *acc, const ko_maneuver *m) {
   met->corner_time_s = NAN;
   met->corner_speed_m_per_s = NAN;
   met->corner_speed_limit_m_per_s = NAN;
+  met->corner_speed_limit_bracket_m_per_s = NAN;
   met->inside_track = 1;
 }
 

@@ -603,6 +603,25 @@ static ko_status corner_time_at(double v, double *time_s, void *arg) {
   return KO_OK;
 }
 
+/* Whether the root bracket [v_in, v_out] of the speed limit is as precise as
+ * the corner time needs (docs/dynamics.md 5): a feasible probe below v_in is
+ * faster than the run at v_in and than the run at v_out (so than the time
+ * interpolated to the root between them).  The smallest known time is then
+ * a probe below v_in, and the time minimisation starts from the bracket and
+ * values a narrower root bracket would give it, so long as T does not fall
+ * again between v_in and the limit. */
+static int root_enough(double v_in, double v_out, void *arg) {
+  const corner_search *cs = arg;
+  const search_probe *in = probe_at(cs, v_in), *out = probe_at(cs, v_out);
+  if (!in || !feasible(&in->met)) return 0;
+  double best = INFINITY;
+  for (size_t i = 0; i < cs->n; i++)
+    if (cs->probes[i].v_m_per_s < v_in && feasible(&cs->probes[i].met))
+      best = fmin(best, cs->probes[i].met.corner_time_s);
+  return best < in->met.corner_time_s &&
+         (!out || !isfinite(out->met.corner_time_s) || best < out->met.corner_time_s);
+}
+
 /* The friction estimate of the corner speed limit (docs/dynamics.md 5): the
  * speed at which the arc's centripetal force m v^2 / R equals the sum of
  * the four tires' peak lateral forces (slip angles 0.25-30 deg at 0.25 deg,
@@ -702,9 +721,10 @@ ko_status ko_sim_run(ko_sim *s, const ko_maneuver *m, ko_metrics *met, ko_histor
   }
   if (m->corner_speed_m_per_s > 0)
     return ko_sim_run_corner_at(s, m, m->corner_speed_m_per_s, met, hist, ctx);
+  const ko_bracket_fn enough = m->sim.slow_search ? NULL : root_enough;
   const ko_speed_search p = {m->speed_lo_m_per_s, m->speed_hi_m_per_s, m->speed_step_m_per_s,
                              m->speed_tol_m_per_s,
-                             m->sim.slow_search ? 0.0 : friction_speed(s, m)};
+                             m->sim.slow_search ? 0.0 : friction_speed(s, m), enough};
   if (!(p.lo_m_per_s > 0) || !(p.hi_m_per_s > p.lo_m_per_s) || !(p.tol_m_per_s > 0) ||
       !(m->speed_min_tol_m_per_s > 0))
     return met->status = ko_fail(ctx, KO_ERR_INPUT, "maneuver '%s': the corner-speed bracket "
@@ -767,9 +787,9 @@ ko_status ko_sim_run(ko_sim *s, const ko_maneuver *m, ko_metrics *met, ko_histor
       break;
     }
     const ko_speed_search below =
-        isfinite(v_ok) ? (ko_speed_search){v_ok, v_bad, 0.0, p.tol_m_per_s, 0.0}
+        isfinite(v_ok) ? (ko_speed_search){v_ok, v_bad, 0.0, p.tol_m_per_s, 0.0, enough}
                        : (ko_speed_search){p.lo_m_per_s, v_bad, p.step_m_per_s, p.tol_m_per_s,
-                                           v_bad};
+                                           v_bad, enough};
     st = ko_speed_search_run(&below, corner_margin, &cs, &r, ctx);
   }
   size_t extra = 0; /* the history's run */
@@ -802,6 +822,7 @@ ko_status ko_sim_run(ko_sim *s, const ko_maneuver *m, ko_metrics *met, ko_histor
   ko_free(cs.probes);
   met->n_runs = cs.n + extra;
   met->corner_speed_limit_m_per_s = st == KO_ERR_INFEASIBLE ? r.v_m_per_s : r.root_m_per_s;
+  met->corner_speed_limit_bracket_m_per_s = st ? NAN : r.width_m_per_s;
   met->corner_speed_m_per_s = at_limit ? met->corner_speed_limit_m_per_s : tr.v_m_per_s;
   if (!st) met->corner_time_s = at_limit ? t_root : tr.t_s;
   met->corner_speed_at_bracket = r.at_bracket;

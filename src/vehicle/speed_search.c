@@ -3,7 +3,9 @@
  * at or below an estimate of the root, up or down to the first sign change
  * it meets, then Brent's method (GSL's gsl_root_fsolver_brent;
  * Brent 1973, Algorithms for Minimization without Derivatives, ch. 4) in
- * that step to the tolerance; and the minimum of the corner time over the
+ * that step to the tolerance, or to the bracket a caller's test accepts
+ * (the corner search: one whose feasible end is already slower than a
+ * feasible speed below it); and the minimum of the corner time over the
  * feasible speeds below that root, by Brent's minimiser (GSL's
  * gsl_min_fminimizer_brent; Brent 1973, ch. 5) in a bracket taken from the
  * speeds already evaluated.  Knows nothing of karts: margin and time are
@@ -66,8 +68,10 @@ static double eval(double v, void *p) {
 }
 
 /* Brent's method in [*a, *b] (ends of opposite sign) until the bracket is
- * narrower than tol; returns the final bracket. */
-static ko_status brent(search_state *s, double *a, double *b, double tol) {
+ * narrower than tol or enough(), when not NULL, accepts it (called with the
+ * end whose margin is positive first); returns the final bracket. */
+static ko_status brent(search_state *s, double *a, double *b, double tol,
+                       ko_bracket_fn enough) {
   gsl_root_fsolver *solver = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
   if (!solver) return ko_fail(s->ctx, KO_ERR_NOMEM, "out of memory for the root solver");
   gsl_function F = {eval, s};
@@ -76,7 +80,12 @@ static ko_status brent(search_state *s, double *a, double *b, double tol) {
     gs = gsl_root_fsolver_iterate(solver);
     *a = gsl_root_fsolver_x_lower(solver);
     *b = gsl_root_fsolver_x_upper(solver);
-    if (gs == GSL_SUCCESS && gsl_root_test_interval(*a, *b, tol, 0.0) == GSL_SUCCESS) break;
+    if (gs != GSL_SUCCESS || s->st) break;
+    if (gsl_root_test_interval(*a, *b, tol, 0.0) == GSL_SUCCESS) break;
+    double ma = 0.0, mb = 0.0;
+    if (enough && find(s, *a, &ma) && find(s, *b, &mb) &&
+        (ma > 0 ? enough(*a, *b, s->arg) : enough(*b, *a, s->arg)))
+      break;
   }
   gsl_root_fsolver_free(solver);
   if (s->st) return s->st;
@@ -141,7 +150,7 @@ static ko_status search(search_state *s, const ko_speed_search *p, ko_speed_resu
     }
   }
   double a = v_prev, b = v, ma = 0, mb = 0;
-  ko_status st = brent(s, &a, &b, p->tol_m_per_s);
+  ko_status st = brent(s, &a, &b, p->tol_m_per_s, p->enough);
   if (st) return st;
   find(s, a, &ma);
   find(s, b, &mb);
@@ -154,6 +163,7 @@ static ko_status search(search_state *s, const ko_speed_search *p, ko_speed_resu
   }
   r->v_m_per_s = a;
   r->v_out_m_per_s = b;
+  r->width_m_per_s = fabs(b - a);
   r->root_weight = fmin(fmax(ma / (ma - mb), 0.0), 1.0); /* ma > 0 >= mb */
   r->root_m_per_s = a + r->root_weight * (b - a);
   return KO_OK;
@@ -162,7 +172,7 @@ static ko_status search(search_state *s, const ko_speed_search *p, ko_speed_resu
 ko_status ko_speed_search_run(const ko_speed_search *p, ko_margin_fn fn, void *arg,
                               ko_speed_result *r, ko_ctx *ctx) {
   r->v_m_per_s = r->v_out_m_per_s = r->root_m_per_s = NAN;
-  r->root_weight = 0.0;
+  r->root_weight = r->width_m_per_s = 0.0;
   r->at_bracket = 0;
   r->n_evals = 0;
   if (!(p->lo_m_per_s > 0) || !(p->hi_m_per_s > p->lo_m_per_s) || !(p->tol_m_per_s > 0))

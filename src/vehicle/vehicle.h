@@ -518,6 +518,10 @@ typedef struct ko_metrics {
   double corner_speed_m_per_s;      /* the time-optimal corner speed (search) */
   double corner_speed_limit_m_per_s; /* the root of the edge margin in the speed
                                       * (the feasibility limit) */
+  double corner_speed_limit_bracket_m_per_s; /* width of the speed bracket that
+                                      * holds the limit: below the search's
+                                      * tolerance when the corner time needs it
+                                      * (docs/dynamics.md 5), wider otherwise */
   int corner_speed_at_bracket;      /* 1: the bracket's upper end stayed inside */
   int corner_speed_at_limit;        /* 1: the time still falls at the limit, so the
                                      * time-optimal speed is the limit */
@@ -579,12 +583,18 @@ int ko_inner_rear_wheel(double ay_m_per_s2);
 /* margin(v) in metres at speed v (m/s), > 0 feasible; a failure returns its
  * status (with ctx filled by the callback) and ends the search. */
 typedef ko_status (*ko_margin_fn)(double v_m_per_s, double *margin_m, void *arg);
+/* enough(v_in, v_out, arg) after each of Brent's steps, with the bracket's
+ * feasible end v_in (margin > 0) and its other end v_out (m/s) and the arg
+ * of the search: 1 when the root is as precise as the caller needs, which
+ * ends the search at that bracket, wider than tol. */
+typedef int (*ko_bracket_fn)(double v_in_m_per_s, double v_out_m_per_s, void *arg);
 typedef struct ko_speed_search {
   double lo_m_per_s, hi_m_per_s; /* bracket: margin(lo) must be > 0 */
   double step_m_per_s;           /* scan step; <= 0: the whole bracket */
   double tol_m_per_s;            /* width of the final bracket */
   double start_m_per_s;          /* estimate of the root: the scan starts at the
                                   * scan speed at or below it (<= lo: at lo) */
+  ko_bracket_fn enough;          /* NULL: Brent's method to tol */
 } ko_speed_search;
 typedef struct ko_speed_result {
   double v_m_per_s;      /* the feasible end (margin > 0) of the final bracket */
@@ -593,6 +603,8 @@ typedef struct ko_speed_result {
                           * (= v when at_bracket) */
   double root_weight;    /* (root - v) / (v_out - v) in [0, 1]: interpolates
                           * any quantity of the two end runs to the root */
+  double width_m_per_s;  /* |v_out - v|: below tol, unless enough() ended the
+                          * search (0 when at_bracket) */
   int at_bracket;        /* 1: margin(hi) > 0, v = hi */
   size_t n_evals;        /* margin evaluations (each speed once) */
 } ko_speed_result;
@@ -600,7 +612,8 @@ typedef struct ko_speed_result {
  * scan speeds lo, lo + step, ... (the last clipped to hi): from the scan
  * speed v_s at or below start, upwards until a margin is <= 0 when
  * margin(v_s) > 0, else downwards until one is > 0; then Brent's method
- * (GSL) in that step until the bracket is narrower than tol.  With start <=
+ * (GSL) in that step until the bracket is narrower than tol, or until
+ * enough() says the bracket suffices.  With start <=
  * lo, or no sign change below v_s, that is the lowest root at the scan's
  * resolution; a root pair closer than a step, with the margin positive at
  * both scan speeds, is not seen.  KO_ERR_INFEASIBLE when the margin is <= 0

@@ -2,11 +2,14 @@
 /* The evaluator's fast path against the slow path kept as options, on 30
  * designs along a real optimiser path (NLopt COBYLA on the corner time of
  * objectives/corner-time.yaml, sub-problem 0, from its start design): the
- * fast path (the corner-speed scan from its friction estimate, the
- * tabulated four-bar and cached path constants, the straight-run reduced
- * frame) and the slow one (ko_sim_options.slow_search and slow_rhs,
+ * fast path (the corner-speed scan from its friction estimate, the speed
+ * limit's root only as precise as the corner time needs, the tabulated
+ * four-bar and cached path constants, the straight-run reduced frame) and
+ * the slow one (ko_sim_options.slow_search and slow_rhs,
  * ko_kart_inputs.full_mesh) give the same corner time within 1e-5 s, the
- * same status, and the fast path runs fewer corners.  The maneuver on a
+ * same status, the slow path's limit (refined to the tolerance) inside the
+ * fast path's root bracket, and the fast path runs at most 25 corners per
+ * design on average.  The maneuver on a
  * 4 ms step (a test, not the benchmark) with the problem's search
  * tolerances (bench/bench_optimize measures the speed at 1 ms). */
 #include <math.h>
@@ -24,9 +27,9 @@ enum { N_DESIGNS = 30 };
 typedef struct paths {
   ko_evaluator *ev[2]; /* 0: fast, 1: slow */
   ko_eval_out out;
-  int runs_col;
+  int runs_col, lim_col, bracket_col;
   size_t n;
-  double t[2][N_DESIGNS], runs[2][N_DESIGNS];
+  double t[2][N_DESIGNS], runs[2][N_DESIGNS], lim[2][N_DESIGNS], bracket[2][N_DESIGNS];
   int status[2][N_DESIGNS];
 } paths;
 
@@ -43,6 +46,8 @@ static double objective(unsigned n, const double *x, double *grad, void *data) {
     if (p->n < N_DESIGNS) {
       p->t[k][p->n] = p->out.status == KO_OK ? p->out.objective : NAN;
       p->runs[k][p->n] = p->out.metrics[p->runs_col];
+      p->lim[k][p->n] = p->out.metrics[p->lim_col];
+      p->bracket[k][p->n] = p->out.metrics[p->bracket_col];
       p->status[k][p->n] = p->out.status;
     }
     if (k == 0 && p->out.status == KO_OK && isfinite(p->out.objective)) v = p->out.objective;
@@ -76,11 +81,16 @@ int main(void) {
   static double g[16], mets[256];
   ps.out.constraints = g;
   ps.out.metrics = mets;
-  ps.runs_col = -1;
-  for (size_t i = 0; i < ps.ev[0]->n_metrics; i++)
-    if (!strcmp(ps.ev[0]->metric_names[i], "corner_runs_count")) ps.runs_col = (int)i;
-  KO_CHECK(ps.runs_col >= 0 && ps.ev[0]->n_metrics <= 256 && ps.ev[0]->n_constraints <= 16);
-  if (ps.runs_col < 0) return ko_test_result();
+  ps.runs_col = ps.lim_col = ps.bracket_col = -1;
+  for (size_t i = 0; i < ps.ev[0]->n_metrics; i++) {
+    const char *name = ps.ev[0]->metric_names[i];
+    if (!strcmp(name, "corner_runs_count")) ps.runs_col = (int)i;
+    if (!strcmp(name, "corner_speed_limit_m_per_s")) ps.lim_col = (int)i;
+    if (!strcmp(name, "corner_speed_limit_bracket_m_per_s")) ps.bracket_col = (int)i;
+  }
+  KO_CHECK(ps.runs_col >= 0 && ps.lim_col >= 0 && ps.bracket_col >= 0);
+  KO_CHECK(ps.ev[0]->n_metrics <= 256 && ps.ev[0]->n_constraints <= 16);
+  if (ps.runs_col < 0 || ps.lim_col < 0 || ps.bracket_col < 0) return ko_test_result();
 
   double lb[8], ub[8], x[8], fx;
   for (size_t i = 0; i < p->n_vars; i++) {
@@ -98,7 +108,7 @@ int main(void) {
   nlopt_optimize(opt, x, &fx);
   nlopt_destroy(opt);
 
-  double dmax = 0.0, runs[2] = {0, 0};
+  double dmax = 0.0, wmax = 0.0, runs[2] = {0, 0};
   size_t n_finite = 0;
   KO_CHECK(ps.n == N_DESIGNS);
   for (size_t d = 0; d < ps.n; d++) {
@@ -108,14 +118,23 @@ int main(void) {
       KO_CHECK_CLOSE(ps.t[0][d], ps.t[1][d], 0, 1e-5);
       dmax = fmax(dmax, fabs(ps.t[0][d] - ps.t[1][d]));
       n_finite++;
+      /* the slow path's limit, refined to tol, lies in the fast path's
+       * bracket, which is at most one scan step */
+      KO_CHECK(ps.bracket[1][d] <= man[0].speed_tol_m_per_s * (1 + 1e-9));
+      KO_CHECK(ps.bracket[0][d] < man[0].speed_step_m_per_s);
+      KO_CHECK_CLOSE(ps.lim[0][d], ps.lim[1][d], 0, ps.bracket[0][d]);
+      wmax = fmax(wmax, ps.bracket[0][d]);
     }
     runs[0] += ps.runs[0][d];
     runs[1] += ps.runs[1][d];
   }
   printf("%zu designs, %zu with a corner time on both paths: max |fast - slow| %.3g s; "
-         "corner runs per design %.2f fast, %.2f slow\n", ps.n, n_finite, dmax,
-         runs[0] / (double)ps.n, runs[1] / (double)ps.n);
+         "corner runs per design %.2f fast, %.2f slow; the fast path's limit bracket at "
+         "most %.3g m/s\n", ps.n, n_finite, dmax, runs[0] / (double)ps.n,
+         runs[1] / (double)ps.n, wmax);
   KO_CHECK(n_finite >= N_DESIGNS / 2);
+  /* measured 22.97 against 35.23 (32.23 with the root refined to tol) */
+  KO_CHECK(runs[0] <= 25.0 * (double)ps.n);
   KO_CHECK(runs[0] < runs[1]);
   for (int k = 0; k < 2; k++) ko_evaluator_destroy(&ps.ev[k]);
   ko_frame_destroy(&frame);

@@ -7,7 +7,9 @@
  * answer), to 1e-5 s; and the corner time is a smooth function of the hub
  * compliance (21 scales from 1/4 to 4: no step larger than three times
  * either of its neighbours), and the same within 1e-5 s from the scan that
- * starts at the bracket's low end (ko_sim_options.slow_search). */
+ * starts at the bracket's low end and refines the limit to the tolerance
+ * (ko_sim_options.slow_search), whose limit lies in the default search's
+ * coarser bracket. */
 // ctest-labels: slow
 #include <math.h>
 #include <stdio.h>
@@ -64,14 +66,27 @@ static void test_against_bisection(ko_sim *sim, const ko_maneuver *m) {
     double mid = 0.5 * (lo + hi);
     if (inside_at(sim, m, mid, &mg)) lo = mid; else hi = mid;
   }
-  fprintf(stderr, "limit %.7f m/s, bisection %.7f m/s; time-optimal %.7f m/s, %.7f s "
-          "(%zu runs)\n", v_lim, 0.5 * (lo + hi), met.corner_speed_m_per_s, met.corner_time_s,
-          met.n_runs);
-  KO_CHECK_CLOSE(v_lim, 0.5 * (lo + hi), 0, m->speed_tol_m_per_s + 1e-6);
+  /* the scan from low (slow_search) refines the root to tol; the default
+   * search stops at the first bracket whose feasible end is slower than a
+   * feasible probe below it, and the fine root lies in that bracket */
+  ko_maneuver ms = *m;
+  ms.sim.slow_search = 1;
+  ko_metrics mets;
+  KO_CHECK_OK(ko_sim_run(sim, &ms, &mets, NULL, &ctx), &ctx);
+  const double w = met.corner_speed_limit_bracket_m_per_s, v_fine = mets.corner_speed_limit_m_per_s;
+  fprintf(stderr, "limit %.7f m/s in a bracket of %.3g m/s (from low: %.7f m/s, %.3g m/s), "
+          "bisection %.7f m/s; time-optimal %.7f m/s, %.7f s (%zu runs; from low %zu)\n", v_lim,
+          w, v_fine, mets.corner_speed_limit_bracket_m_per_s, 0.5 * (lo + hi),
+          met.corner_speed_m_per_s, met.corner_time_s, met.n_runs, mets.n_runs);
+  KO_CHECK(w > m->speed_tol_m_per_s && w < m->speed_step_m_per_s);
+  KO_CHECK(mets.corner_speed_limit_bracket_m_per_s <= m->speed_tol_m_per_s * (1 + 1e-9));
+  KO_CHECK_CLOSE(v_fine, 0.5 * (lo + hi), 0, m->speed_tol_m_per_s + 1e-6);
+  KO_CHECK_CLOSE(v_lim, v_fine, 0, w);
+  KO_CHECK(mets.corner_time_s == met.corner_time_s && met.n_runs < mets.n_runs);
   /* the margin changes sign across the limit */
   double m_lo, m_hi;
-  inside_at(sim, m, v_lim - 2 * m->speed_tol_m_per_s, &m_lo);
-  inside_at(sim, m, v_lim + 2 * m->speed_tol_m_per_s, &m_hi);
+  inside_at(sim, m, v_fine - 2 * m->speed_tol_m_per_s, &m_lo);
+  inside_at(sim, m, v_fine + 2 * m->speed_tol_m_per_s, &m_hi);
   KO_CHECK(m_lo > 0 && m_hi < 0);
   /* the reported run is the time-optimal one, inside the limits, and its
    * time is the scan's shortest to 1e-5 s */
@@ -110,6 +125,8 @@ static void test_smooth_in_compliance(ko_sim *sim, const ko_maneuver *m0,
     ko_metrics mets;
     KO_CHECK_OK(ko_sim_run(sim, &ms, &mets, NULL, &ctx), &ctx);
     KO_CHECK_CLOSE(T[i], mets.corner_time_s, 0, 1e-5);
+    KO_CHECK_CLOSE(met.corner_speed_limit_m_per_s, mets.corner_speed_limit_m_per_s, 0,
+                   met.corner_speed_limit_bracket_m_per_s);
     fprintf(stderr, "compliance x %.4f: %.7f m/s (limit %.7f), %.7f s, %zu runs (from low: "
             "%.7f s, %zu runs)\n", sc, met.corner_speed_m_per_s, met.corner_speed_limit_m_per_s,
             T[i], met.n_runs, mets.corner_time_s, mets.n_runs);

@@ -7,7 +7,8 @@
  * negative at the low end, and a failing callback; a scan started from an
  * estimate above the low end (upwards from a feasible start, downwards from
  * an infeasible one) ends in the same final bracket, bit for bit, as the
- * scan from the low end. */
+ * scan from the low end; a caller's test of the bracket ends Brent's method
+ * at the first bracket it accepts, which holds the root. */
 #include <math.h>
 #include <string.h>
 
@@ -34,6 +35,16 @@ static ko_status margin(double v, double *out, void *arg) {
   return KO_OK;
 }
 
+/* A caller's test of the root bracket: accepts one whose feasible end is
+ * above 12.2 m/s (arg: the margin_case, whose calls so far are recorded). */
+static size_t enough_calls_at;
+static int enough_coarse(double v_in, double v_out, void *arg) {
+  const margin_case *c = arg;
+  KO_CHECK(v_in < v_out); /* the feasible end first: below this root */
+  enough_calls_at = c->calls;
+  return v_in > 12.2;
+}
+
 static ko_status failing(double v, double *out, void *arg) {
   (void)out;
   ko_ctx *ctx = arg;
@@ -49,13 +60,14 @@ static void check_root(margin_case *c, const ko_speed_search *p, double want,
   /* the feasible end is below the root, the other end above, within tol */
   KO_CHECK(r.v_m_per_s <= want && r.v_out_m_per_s >= want);
   KO_CHECK(r.v_out_m_per_s - r.v_m_per_s <= p->tol_m_per_s * (1 + 1e-9));
+  KO_CHECK(r.width_m_per_s == r.v_out_m_per_s - r.v_m_per_s);
   KO_CHECK_CLOSE(r.root_m_per_s, want, 0, root_atol);
   KO_CHECK(!r.at_bracket);
   KO_CHECK(r.n_evals == c->calls); /* each speed evaluated once */
 }
 
 int main(void) {
-  const ko_speed_search p = {5.0, 16.0, 1.0, 1e-5, 0.0};
+  const ko_speed_search p = {5.0, 16.0, 1.0, 1e-5, 0.0, NULL};
   /* linear: the interpolated root is exact */
   margin_case lin = {.root = 12.2345678};
   check_root(&lin, &p, lin.root, 1e-12);
@@ -120,6 +132,20 @@ int main(void) {
     KO_CHECK(r1.v_m_per_s == r0.v_m_per_s && r1.v_out_m_per_s == r0.v_out_m_per_s);
     KO_CHECK(r1.root_m_per_s == r0.root_m_per_s);
     KO_CHECK(c.calls + saved[i] == ref.calls);
+  }
+  /* a caller's test: the search stops at the first bracket it accepts,
+   * wider than tol, which holds the root, after fewer evaluations than the
+   * search to tol */
+  {
+    ko_speed_search coarse = p;
+    coarse.enough = enough_coarse;
+    margin_case c = {.root = 12.2345678, .cubic = 1};
+    ko_speed_result rc;
+    KO_CHECK_OK(ko_speed_search_run(&coarse, margin, &c, &rc, &ctx), &ctx);
+    KO_CHECK(rc.v_m_per_s > 12.2 && rc.width_m_per_s > p.tol_m_per_s);
+    KO_CHECK(rc.v_m_per_s < c.root && rc.v_out_m_per_s > c.root);
+    KO_CHECK(rc.n_evals == enough_calls_at && rc.n_evals < ref.calls);
+    KO_CHECK_CLOSE(rc.root_m_per_s, c.root, 0, rc.width_m_per_s);
   }
   /* from an infeasible start down to an infeasible low end: infeasible */
   margin_case low2 = {.root = 4.0};
