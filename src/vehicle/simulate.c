@@ -688,10 +688,12 @@ static ko_status time_optimal(corner_search *cs, double v_lim, double t_lim, dou
 /* Probes the scan step below the answer v at spacing step / 4 wherever the
  * known probes leave a wider gap, from v down to v - step (not below lo),
  * and stops at the first that leaves the limits: a spin there means the
- * answer lies in a feasible window above it (docs/dynamics.md 5). */
-static ko_status check_below(corner_search *cs, double v, double step, double lo) {
+ * answer lies in a feasible window above it (docs/dynamics.md 5).  With
+ * to_end, a stretch down to v - step no longer than step / 4 needs no probe
+ * (without, the last probe may lie up to step / 4 below v - step). */
+static ko_status check_below(corner_search *cs, double v, double step, double lo, int to_end) {
   const double h = 0.25 * step, end = fmax(v - step, lo);
-  while (v > end) {
+  while (v > end && !(to_end && v - end <= h)) {
     double below = -INFINITY;
     const search_probe *pb = NULL;
     for (size_t i = 0; i < cs->n; i++)
@@ -769,7 +771,8 @@ ko_status ko_sim_run(ko_sim *s, const ko_maneuver *m, ko_metrics *met, ko_histor
       v_ans = best->v_m_per_s;
       at_limit = 0;
     }
-    st = check_below(&cs, v_ans, m->speed_step_m_per_s, m->speed_lo_m_per_s);
+    st = check_below(&cs, v_ans, m->speed_step_m_per_s, m->speed_lo_m_per_s,
+                     !m->sim.slow_search);
     if (st) break;
     double v_bad = INFINITY, v_ok = -INFINITY;
     for (size_t i = 0; i < cs.n; i++)
