@@ -133,7 +133,8 @@ int main(void) {
          "most %.3g m/s\n", ps.n, n_finite, dmax, runs[0] / (double)ps.n,
          runs[1] / (double)ps.n, wmax);
   KO_CHECK(n_finite >= N_DESIGNS / 2);
-  /* measured 22.97 against 35.23 (32.23 with the root refined to tol) */
+  /* measured 21.97 against 35.23 (32.23 with the root refined to tol and the
+   * former check below the answer) */
   KO_CHECK(runs[0] <= 25.0 * (double)ps.n);
   KO_CHECK(runs[0] < runs[1]);
   for (int k = 0; k < 2; k++) ko_evaluator_destroy(&ps.ev[k]);
