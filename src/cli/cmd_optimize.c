@@ -18,10 +18,6 @@
 
 const char ko_cmd_optimize_summary[] = "NLopt run of a problem file, run database, best design";
 
-/* OpenBLAS (cblas.h); one thread keeps the factorisations bit-reproducible
- * run to run, which a resumed run's bitwise replay relies on. */
-void openblas_set_num_threads(int num_threads);
-
 typedef struct progress_state {
   const ko_problem *p;
   int tty, quiet;
@@ -500,7 +496,6 @@ int ko_cmd_optimize(int argc, char **argv) {
     return ko_cli_usage(&cmd, "--time-limit needs a duration (90s, 30m, 8h), not '%s'",
                         time_limit);
 
-  openblas_set_num_threads(1);
   ko_ctx ctx;
   ko_ctx_init(&ctx);
   ko_problem *p = NULL;

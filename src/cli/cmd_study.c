@@ -17,10 +17,6 @@
 const char ko_cmd_study_summary[] =
     "parameter study: each variable over its bounds, or a grid of two";
 
-/* OpenBLAS (cblas.h); one thread per evaluator keeps results the same for
- * any --threads. */
-void openblas_set_num_threads(int num_threads);
-
 typedef struct progress_state {
   int tty, quiet, printed;
   double t_start, last;
@@ -184,7 +180,6 @@ int ko_cmd_study(int argc, char **argv) {
   int go = ko_cli_parse(&cmd, argc, argv, &problem_path, &n_pos);
   if (go != KO_CLI_GO) return go;
 
-  openblas_set_num_threads(1);
   ko_ctx ctx;
   ko_ctx_init(&ctx);
   ko_problem *p = NULL;

@@ -6,6 +6,9 @@
 #include "cli/cli.h"
 #include "commands.h"
 
+/* OpenBLAS (cblas.h declares it only in some versions). */
+void openblas_set_num_threads(int num_threads);
+
 typedef struct ko_command {
   const char *name;
   int (*run)(int argc, char **argv);
@@ -27,6 +30,15 @@ static void print_help(FILE *out) {
 }
 
 int main(int argc, char **argv) {
+  /* Every command runs OpenBLAS on one thread (docs/architecture.md,
+   * "Start-up"): a frame's supernodes are small, so a second thread makes no
+   * factorisation faster (2 threads no faster at 30 063 DOFs), one thread
+   * keeps the factorisations bit-reproducible run to run (a resumed
+   * optimisation replays them bitwise; parallel workers must not start N x N
+   * BLAS threads), and OpenBLAS's idle worker, once a call has woken it,
+   * spins on sched_yield for the rest of a short process (0 to 19 ms of CPU
+   * for `static` of the reference kart, with the same displacements). */
+  openblas_set_num_threads(1);
   if (argc < 2 || !strcmp(argv[1], "help") || !strcmp(argv[1], "--help") ||
       !strcmp(argv[1], "-h")) {
     print_help(argc < 2 ? stderr : stdout);

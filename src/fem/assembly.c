@@ -366,11 +366,71 @@ static void compute_activity(const ko_frame *f, int *active, int only_present, i
   }
 }
 
-static int cmp_pair(const void *a, const void *b) {
-  const long *x = a, *y = b;
-  if (x[1] != y[1]) return x[1] < y[1] ? -1 : 1; /* column */
-  if (x[0] != y[0]) return x[0] < y[0] ? -1 : 1; /* row */
-  return 0;
+/* The upper triangle's sparsity pattern of the reduced K in compressed
+ * columns, each column's rows ascending and unique: the diagonal of every free
+ * DOF and every pair (i <= j) of the reduced DOFs of one block.  A counting
+ * sort of the pairs by column, then each column's rows made unique (a mark
+ * per row) and ordered by insertion (a column holds a few dozen rows): linear
+ * in the pairs, the same pattern as a sort of all pairs by (column, row).
+ * On success *colp_out [n_free + 1] and *rows_out [(*colp_out)[n_free]] are
+ * the caller's (ko_free). */
+static ko_status upper_pattern(const ko_fem *fem, size_t **colp_out, int **rows_out,
+                               ko_ctx *ctx) {
+  size_t n = fem->n_free;
+  *colp_out = NULL;
+  *rows_out = NULL;
+  size_t *colp = ko_calloc(ctx, n + 1, sizeof *colp);
+  size_t *next = ko_calloc(ctx, n + 1, sizeof *next); /* fill cursor, then row mark */
+  int *rows = NULL;
+  if (!colp || !next) goto nomem;
+  for (size_t j = 0; j < n; j++) colp[j + 1] = 1;
+  for (size_t b = 0; b < fem->n_blocks; b++) {
+    const blk *bk = &fem->blocks[b];
+    for (int a = 0; a < bk->r; a++)
+      for (int c = a; c < bk->r; c++) {
+        int i = bk->red[a], j = bk->red[c];
+        colp[(size_t)(i > j ? i : j) + 1]++;
+      }
+  }
+  for (size_t j = 0; j < n; j++) colp[j + 1] += colp[j];
+  rows = ko_calloc(ctx, colp[n] + 1, sizeof *rows);
+  if (!rows) goto nomem;
+  for (size_t j = 0; j < n; j++) {
+    rows[colp[j]] = (int)j;
+    next[j] = colp[j] + 1;
+  }
+  for (size_t b = 0; b < fem->n_blocks; b++) {
+    const blk *bk = &fem->blocks[b];
+    for (int a = 0; a < bk->r; a++)
+      for (int c = a; c < bk->r; c++) {
+        int i = bk->red[a], j = bk->red[c];
+        rows[next[i > j ? i : j]++] = i < j ? i : j;
+      }
+  }
+  for (size_t i = 0; i < n; i++) next[i] = n; /* no column has marked row i yet */
+  size_t out = 0;
+  for (size_t j = 0; j < n; j++) {
+    size_t start = colp[j], end = colp[j + 1], first = out;
+    for (size_t k = start; k < end; k++) {
+      int i = rows[k];
+      if (next[i] == j) continue;
+      next[i] = j;
+      size_t m = out++;
+      for (; m > first && rows[m - 1] > i; m--) rows[m] = rows[m - 1];
+      rows[m] = i;
+    }
+    colp[j] = first;
+  }
+  colp[n] = out;
+  ko_free(next);
+  *colp_out = colp;
+  *rows_out = rows;
+  return KO_OK;
+nomem:
+  ko_free(colp);
+  ko_free(next);
+  ko_free(rows);
+  return KO_ERR_NOMEM;
 }
 
 static long find_pos(const cholmod_sparse *A, long row, long col) {
@@ -481,7 +541,8 @@ ko_status ko_fem_create(const ko_frame *f, const ko_fem_options *opt, ko_fem **o
   fem->n_masses = f->n_masses;
   size_t nf = fem->n_full;
   rowbuf rb = {0}, eq = {0};
-  long *pairs = NULL;
+  size_t *colp = NULL; /* the pattern of K (upper_pattern) */
+  int *rows = NULL;
   int *numbered = NULL;
   fem->fixed = ko_calloc(ctx, nf + 1, sizeof(int));
   fem->dependent = ko_calloc(ctx, nf + 1, sizeof(int));
@@ -566,7 +627,6 @@ ko_status ko_fem_create(const ko_frame *f, const ko_fem_options *opt, ko_fem **o
   fem->n_blocks = f->n_elements + f->n_masses;
   fem->blocks = ko_calloc(ctx, fem->n_blocks + 1, sizeof(blk));
   if (!fem->blocks) { st = KO_ERR_NOMEM; goto fail; }
-  size_t npairs = fem->n_free;
   for (size_t b = 0; b < fem->n_blocks; b++) {
     blk *bk = &fem->blocks[b];
     int dofs[12];
@@ -575,33 +635,9 @@ ko_status ko_fem_create(const ko_frame *f, const ko_fem_options *opt, ko_fem **o
     block_dofs(f, bk, dofs);
     st = build_block(fem, bk, dofs, bk->kind ? 6 : 12, ctx);
     if (st) goto fail;
-    npairs += (size_t)bk->r * (size_t)(bk->r + 1) / 2;
   }
-  pairs = ko_calloc(ctx, 2 * npairs + 2, sizeof(long));
-  if (!pairs) { st = KO_ERR_NOMEM; goto fail; }
-  size_t np = 0;
-  for (size_t i = 0; i < fem->n_free; i++) {
-    pairs[2 * np] = pairs[2 * np + 1] = (long)i;
-    np++;
-  }
-  for (size_t b = 0; b < fem->n_blocks; b++) {
-    const blk *bk = &fem->blocks[b];
-    for (int a = 0; a < bk->r; a++)
-      for (int c = a; c < bk->r; c++) {
-        long i = bk->red[a], j = bk->red[c];
-        pairs[2 * np] = i < j ? i : j;
-        pairs[2 * np + 1] = i < j ? j : i;
-        np++;
-      }
-  }
-  qsort(pairs, np, 2 * sizeof(long), cmp_pair);
-  size_t nnz = 0;
-  for (size_t k = 0; k < np; k++)
-    if (k == 0 || cmp_pair(&pairs[2 * k], &pairs[2 * (k - 1)]) != 0) {
-      pairs[2 * nnz] = pairs[2 * k];
-      pairs[2 * nnz + 1] = pairs[2 * k + 1];
-      nnz++;
-    }
+  st = upper_pattern(fem, &colp, &rows, ctx);
+  if (st) goto fail;
 
   cholmod_start(&fem->cm);
   fem->cm_started = 1;
@@ -609,19 +645,13 @@ ko_status ko_fem_create(const ko_frame *f, const ko_fem_options *opt, ko_fem **o
   fem->cm.error_handler = NULL;
   if (o.factor == KO_FACTOR_SIMPLICIAL) fem->cm.supernodal = CHOLMOD_SIMPLICIAL;
   if (o.factor == KO_FACTOR_SUPERNODAL) fem->cm.supernodal = CHOLMOD_SUPERNODAL;
-  fem->K = cholmod_allocate_sparse(fem->n_free, fem->n_free, nnz, 1, 1, 1, CHOLMOD_REAL, &fem->cm);
+  fem->K = cholmod_allocate_sparse(fem->n_free, fem->n_free, colp[fem->n_free], 1, 1, 1,
+                                   CHOLMOD_REAL, &fem->cm);
   if (!fem->K) { st = ko_fail(ctx, KO_ERR_NOMEM, "CHOLMOD could not allocate K"); goto fail; }
   {
-    int *Ap = fem->K->p, *Ai = fem->K->i;
-    size_t k = 0;
-    for (size_t j = 0; j < fem->n_free; j++) {
-      Ap[j] = (int)k;
-      while (k < nnz && pairs[2 * k + 1] == (long)j) {
-        Ai[k] = (int)pairs[2 * k];
-        k++;
-      }
-    }
-    Ap[fem->n_free] = (int)k;
+    int *Ap = fem->K->p;
+    for (size_t j = 0; j <= fem->n_free; j++) Ap[j] = (int)colp[j];
+    memcpy(fem->K->i, rows, colp[fem->n_free] * sizeof *rows);
   }
   for (size_t b = 0; b < fem->n_blocks; b++) {
     blk *bk = &fem->blocks[b];
@@ -646,14 +676,16 @@ ko_status ko_fem_create(const ko_frame *f, const ko_fem_options *opt, ko_fem **o
 
   rowbuf_free(&rb, nf);
   rowbuf_free(&eq, nf);
-  ko_free(pairs);
+  ko_free(colp);
+  ko_free(rows);
   ko_free(numbered);
   *out = fem;
   return KO_OK;
 fail:
   rowbuf_free(&rb, nf);
   rowbuf_free(&eq, nf);
-  ko_free(pairs);
+  ko_free(colp);
+  ko_free(rows);
   ko_free(numbered);
   ko_fem_destroy(&fem);
   return st ? st : KO_ERR_INTERNAL;
