@@ -6,8 +6,26 @@
 #include "cli/cli.h"
 #include "commands.h"
 
-/* OpenBLAS (cblas.h declares it only in some versions). */
+/* OpenBLAS: the thread count of later calls (cblas.h declares it only in
+ * some versions), and the stop of its worker threads (the function its own
+ * fork handler calls; weak, so that a BLAS without it links and skips it). */
 void openblas_set_num_threads(int num_threads);
+extern int blas_thread_shutdown_(void) __attribute__((weak));
+
+/* Every command runs OpenBLAS on one thread (docs/architecture.md,
+ * "Start-up"): a frame's supernodes are small, so a second thread makes no
+ * factorisation faster (none at 30 063 DOFs), and one thread keeps the
+ * factorisations bit-reproducible run to run (a resumed optimisation replays
+ * them bitwise; parallel workers must not start N x N BLAS threads).  The
+ * worker threads that OpenBLAS's constructor started before main are
+ * stopped: idle, each spins on sched_yield for about 0.1 s before it sleeps,
+ * which took a second core for the whole life of a short command (static of
+ * the reference kart: 17 or 36 ms of CPU, as the other core was busy or
+ * idle).  static's displacements are bit for bit those of 2 threads. */
+static void blas_one_thread(void) {
+  openblas_set_num_threads(1);
+  if (blas_thread_shutdown_) blas_thread_shutdown_();
+}
 
 typedef struct ko_command {
   const char *name;
@@ -30,15 +48,7 @@ static void print_help(FILE *out) {
 }
 
 int main(int argc, char **argv) {
-  /* Every command runs OpenBLAS on one thread (docs/architecture.md,
-   * "Start-up"): a frame's supernodes are small, so a second thread makes no
-   * factorisation faster (2 threads no faster at 30 063 DOFs), one thread
-   * keeps the factorisations bit-reproducible run to run (a resumed
-   * optimisation replays them bitwise; parallel workers must not start N x N
-   * BLAS threads), and OpenBLAS's idle worker, once a call has woken it,
-   * spins on sched_yield for the rest of a short process (0 to 19 ms of CPU
-   * for `static` of the reference kart, with the same displacements). */
-  openblas_set_num_threads(1);
+  blas_one_thread();
   if (argc < 2 || !strcmp(argv[1], "help") || !strcmp(argv[1], "--help") ||
       !strcmp(argv[1], "-h")) {
     print_help(argc < 2 ? stderr : stdout);
