@@ -68,10 +68,54 @@ list(FILTER KO_LIB_SOURCES EXCLUDE REGEX "_module\\.c$")
 add_library(kartopt_lib STATIC ${KO_LIB_SOURCES})
 target_include_directories(kartopt_lib PUBLIC
   "${CMAKE_CURRENT_SOURCE_DIR}/src" "${CMAKE_CURRENT_BINARY_DIR}/generated")
-target_link_libraries(kartopt_lib PUBLIC
-  NLopt::nlopt CHOLMOD::CHOLMOD PkgConfig::LAPACKE PkgConfig::OPENBLAS
+set(KO_LIB_DEPS NLopt::nlopt CHOLMOD::CHOLMOD PkgConfig::LAPACKE PkgConfig::OPENBLAS
   PkgConfig::ARPACK PkgConfig::SQLITE3 PkgConfig::FYAML PkgConfig::JANSSON
-  PkgConfig::GSL Threads::Threads m ${CMAKE_DL_LIBS})
+  PkgConfig::GSL)
+
+# --- the leaf libraries from their static archives: a shorter start-up -------
+# Each shared library costs every process its mapping and symbol relocation
+# before main (docs/architecture.md, "Start-up": 7 of the 27 objects and
+# 2.7 ms of CPU of `kartopt static`).  The archives that Debian's -dev
+# packages ship (CHOLMOD and its orderings, LAPACKE, ARPACK, SQLite, GSL,
+# libfyaml, Jansson) are linked into the program instead: the same code, and
+# their BLAS and LAPACK calls still go to the shared OpenBLAS, as before
+# (OpenBLAS precedes the reference liblapack/libblas in the search order).
+# OpenBLAS (the system's BLAS choice), METIS, NLopt (no archive), gfortran and
+# libgomp stay shared.  Off, or in the sanitizer and fuzzing builds, every
+# library is shared.
+option(KO_STATIC_LIBS "Link the leaf libraries from their static archives (start-up)" ON)
+if(KO_STATIC_LIBS AND NOT KO_SANITIZE AND NOT KO_FUZZ)
+  set(ko_archives "")
+  set(ko_archives_found TRUE)
+  foreach(n cholmod amd camd colamd ccolamd suitesparseconfig lapacke arpack sqlite3 gsl
+            fyaml jansson)
+    find_library(KO_ARCHIVE_${n} NAMES lib${n}.a)
+    mark_as_advanced(KO_ARCHIVE_${n})
+    if(NOT KO_ARCHIVE_${n})
+      set(ko_archives_found FALSE)
+      message(STATUS "kartopt: no lib${n}.a, every library linked shared")
+      break()
+    endif()
+    list(APPEND ko_archives "${KO_ARCHIVE_${n}}")
+  endforeach()
+  find_library(KO_METIS_LIBRARY NAMES metis libmetis.so.5)
+  mark_as_advanced(KO_METIS_LIBRARY)
+  if(ko_archives_found AND NOT KO_METIS_LIBRARY)
+    message(STATUS "kartopt: no METIS library found, every library linked shared")
+  elseif(ko_archives_found)
+    # archives first, then the shared objects that resolve what they leave
+    # (BLAS, LAPACK and CBLAS from OpenBLAS, METIS, Fortran run time, OpenMP)
+    set(KO_LIB_DEPS NLopt::nlopt ${ko_archives} PkgConfig::OPENBLAS "${KO_METIS_LIBRARY}"
+      gfortran gomp)
+    foreach(t PkgConfig::LAPACKE PkgConfig::ARPACK PkgConfig::SQLITE3 PkgConfig::FYAML
+              PkgConfig::JANSSON PkgConfig::GSL CHOLMOD::CHOLMOD)
+      target_include_directories(kartopt_lib PUBLIC
+        $<TARGET_PROPERTY:${t},INTERFACE_INCLUDE_DIRECTORIES>)
+    endforeach()
+    message(STATUS "kartopt: CHOLMOD, LAPACKE, ARPACK, SQLite, GSL, libfyaml, Jansson from static archives")
+  endif()
+endif()
+target_link_libraries(kartopt_lib PUBLIC ${KO_LIB_DEPS} Threads::Threads m ${CMAKE_DL_LIBS})
 target_compile_definitions(kartopt_lib PUBLIC
   KO_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 target_compile_definitions(kartopt_lib PRIVATE
