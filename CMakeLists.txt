@@ -105,7 +105,19 @@ if(KO_STATIC_LIBS AND NOT KO_SANITIZE AND NOT KO_FUZZ)
   elseif(ko_archives_found)
     # archives first, then the shared objects that resolve what they leave
     # (BLAS, LAPACK and CBLAS from OpenBLAS, METIS, Fortran run time, OpenMP)
-    set(KO_LIB_DEPS NLopt::nlopt ${ko_archives} PkgConfig::OPENBLAS "${KO_METIS_LIBRARY}"
+    # The program (target property KO_STATIC_OPENBLAS) takes OpenBLAS from
+    # its archive too, when there is one: 16 065 symbol relocations fewer at
+    # start-up, at 30 MB of program (its DYNAMIC_ARCH tables keep every
+    # kernel); the tests and benchmarks keep the shared libopenblas.so.0, the
+    # same objects (OpenBLAS links its .so from its .a).
+    find_library(KO_ARCHIVE_openblas NAMES libopenblas.a
+      HINTS ${OPENBLAS_LIBRARY_DIRS} NO_DEFAULT_PATH)
+    mark_as_advanced(KO_ARCHIVE_openblas)
+    set(ko_openblas PkgConfig::OPENBLAS)
+    if(KO_ARCHIVE_openblas)
+      set(ko_openblas "$<IF:$<BOOL:$<TARGET_PROPERTY:KO_STATIC_OPENBLAS>>,${KO_ARCHIVE_openblas},PkgConfig::OPENBLAS>")
+    endif()
+    set(KO_LIB_DEPS NLopt::nlopt ${ko_archives} ${ko_openblas} "${KO_METIS_LIBRARY}"
       gfortran gomp)
     foreach(t PkgConfig::LAPACKE PkgConfig::ARPACK PkgConfig::SQLITE3 PkgConfig::FYAML
               PkgConfig::JANSSON PkgConfig::GSL CHOLMOD::CHOLMOD)
@@ -181,6 +193,7 @@ configure_file("${CMAKE_CURRENT_BINARY_DIR}/generated/commands.h.in"
   "${CMAKE_CURRENT_BINARY_DIR}/generated/commands.h" COPYONLY)
 add_executable(kartopt ${KO_CLI_OTHER})
 target_link_libraries(kartopt PRIVATE kartopt_lib)
+set_target_properties(kartopt PROPERTIES KO_STATIC_OPENBLAS ON)
 
 enable_testing()
 add_subdirectory(tests)
