@@ -41,28 +41,26 @@ median() {
         if (NR % 2) print v[(NR + 1) / 2]; else print (v[NR / 2] + v[NR / 2 + 1]) / 2 }'
 }
 
+# the program of argument KARTOPT[:SRCDIR] as an absolute path, and its folder
+prog() { echo "$(cd "$(dirname "${1%%:*}")" && pwd)/$(basename "${1%%:*}")"; }
+srcdir() { case $1 in *:*) echo "${1#*:}" ;; *) echo . ;; esac; }
+
 printf 'kartopt start-up: median of %d interleaved runs, CPU = task-clock of all threads\n' "$runs"
 i=0
-for b in "$@"; do
+header=$(printf '%-26s' "case")
+for a in "$@"; do
     i=$((i + 1))
-    printf '  [%d] %s\n' "$i" "$b"
+    printf '  [%d] %s\n' "$i" "$a"
+    header="$header$(printf '  %9s %9s' "[$i] CPU ms" "wall ms")"
 done
-printf '%-26s' "case"
-i=0
-for b in "$@"; do
-    i=$((i + 1))
-    printf '  %9s %9s' "[$i] CPU ms" "wall ms"
-done
-[ $# -gt 1 ] && printf '  %6s %6s' "CPU x" "wall x"
-printf '\n'
+[ $# -gt 1 ] && header="$header$(printf '  %6s %6s' "CPU x" "wall x")"
+printf '%s\n' "$header"
 
 echo "$cases" | while IFS='|' read -r name args; do
     for a in "$@"; do
-        b=$(cd "$(dirname "${a%%:*}")" && pwd)/$(basename "${a%%:*}")
-        d=.
-        case $a in *:*) d=${a#*:} ;; esac
+        b=$(prog "$a")
         # shellcheck disable=SC2086
-        (cd "$d" && "$b" $args >/dev/null 2>&1) ||
+        (cd "$(srcdir "$a")" && "$b" $args >/dev/null 2>&1) ||
             { echo "bench_startup: '$a $args' failed (run it to see why)" >&2; exit 1; }
     done
     r=0
@@ -70,9 +68,8 @@ echo "$cases" | while IFS='|' read -r name args; do
         i=0
         for a in "$@"; do
             i=$((i + 1))
-            b=$(cd "$(dirname "${a%%:*}")" && pwd)/$(basename "${a%%:*}")
-            d=.
-            case $a in *:*) d=${a#*:} ;; esac
+            b=$(prog "$a")
+            d=$(srcdir "$a")
             # shellcheck disable=SC2086
             (cd "$d" && perf stat -x, -o "$tmp/stat" -e task-clock -- "$b" $args) \
                 >/dev/null 2>&1 || true
@@ -88,7 +85,7 @@ echo "$cases" | while IFS='|' read -r name args; do
     printf '%-26s' "$name"
     i=0
     first_cpu=; first_wall=
-    for b in "$@"; do
+    for a in "$@"; do
         i=$((i + 1))
         c=$(median <"$tmp/cpu$i")
         w=$(median <"$tmp/wall$i")
