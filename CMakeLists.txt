@@ -72,17 +72,16 @@ set(KO_LIB_DEPS NLopt::nlopt CHOLMOD::CHOLMOD PkgConfig::LAPACKE PkgConfig::OPEN
   PkgConfig::ARPACK PkgConfig::SQLITE3 PkgConfig::FYAML PkgConfig::JANSSON
   PkgConfig::GSL)
 
-# --- the leaf libraries from their static archives: a shorter start-up -------
-# Each shared library costs every process its mapping and symbol relocation
-# before main (docs/architecture.md, "Start-up": 7 of the 27 objects and
-# 2.7 ms of CPU of `kartopt static`).  The archives that Debian's -dev
-# packages ship (CHOLMOD and its orderings, LAPACKE, ARPACK, SQLite, GSL,
-# libfyaml, Jansson) are linked into the program instead: the same code, and
-# their BLAS and LAPACK calls still go to the shared OpenBLAS, as before
-# (OpenBLAS precedes the reference liblapack/libblas in the search order).
-# OpenBLAS (the system's BLAS choice), METIS, NLopt (no archive), gfortran and
-# libgomp stay shared.  Off, or in the sanitizer and fuzzing builds, every
-# library is shared.
+# --- libraries from their static archives: a shorter start-up --------------
+# Each shared library costs every process its mapping and its symbol
+# relocations before main (docs/architecture.md, "Start-up").  The archives
+# that Debian's -dev packages ship (CHOLMOD and its orderings, LAPACKE,
+# ARPACK, SQLite, GSL, libfyaml, Jansson) are linked instead: the same code,
+# and their BLAS and LAPACK calls go to OpenBLAS as before (OpenBLAS preceded
+# the reference liblapack/libblas in the search order).  The program also
+# takes OpenBLAS from its archive (below).  NLopt (no archive), METIS,
+# gfortran and libgomp stay shared.  Off, or in the sanitizer and fuzzing
+# builds, every library is shared.
 option(KO_STATIC_LIBS "Link the leaf libraries from their static archives (start-up)" ON)
 if(KO_STATIC_LIBS AND NOT KO_SANITIZE AND NOT KO_FUZZ)
   set(ko_archives "")
@@ -103,13 +102,13 @@ if(KO_STATIC_LIBS AND NOT KO_SANITIZE AND NOT KO_FUZZ)
   if(ko_archives_found AND NOT KO_METIS_LIBRARY)
     message(STATUS "kartopt: no METIS library found, every library linked shared")
   elseif(ko_archives_found)
-    # archives first, then the shared objects that resolve what they leave
-    # (BLAS, LAPACK and CBLAS from OpenBLAS, METIS, Fortran run time, OpenMP)
     # The program (target property KO_STATIC_OPENBLAS) takes OpenBLAS from
     # its archive too, when there is one: 16 065 symbol relocations fewer at
     # start-up, at 30 MB of program (its DYNAMIC_ARCH tables keep every
     # kernel); the tests and benchmarks keep the shared libopenblas.so.0, the
-    # same objects (OpenBLAS links its .so from its .a).
+    # same objects (OpenBLAS links its .so from its .a).  The archives come
+    # first, then what resolves what they leave: BLAS, LAPACK and CBLAS
+    # (OpenBLAS), METIS, the Fortran run time, OpenMP.
     find_library(KO_ARCHIVE_openblas NAMES libopenblas.a
       HINTS ${OPENBLAS_LIBRARY_DIRS} NO_DEFAULT_PATH)
     mark_as_advanced(KO_ARCHIVE_openblas)
@@ -124,7 +123,11 @@ if(KO_STATIC_LIBS AND NOT KO_SANITIZE AND NOT KO_FUZZ)
       target_include_directories(kartopt_lib PUBLIC
         $<TARGET_PROPERTY:${t},INTERFACE_INCLUDE_DIRECTORIES>)
     endforeach()
-    message(STATUS "kartopt: CHOLMOD, LAPACKE, ARPACK, SQLite, GSL, libfyaml, Jansson from static archives")
+    set(ko_msg "CHOLMOD, LAPACKE, ARPACK, SQLite, GSL, libfyaml, Jansson")
+    if(KO_ARCHIVE_openblas)
+      string(APPEND ko_msg " (and, in the program, OpenBLAS)")
+    endif()
+    message(STATUS "kartopt: ${ko_msg} from static archives")
   endif()
 endif()
 target_link_libraries(kartopt_lib PUBLIC ${KO_LIB_DEPS} Threads::Threads m ${CMAKE_DL_LIBS})
