@@ -68,10 +68,69 @@ list(FILTER KO_LIB_SOURCES EXCLUDE REGEX "_module\\.c$")
 add_library(kartopt_lib STATIC ${KO_LIB_SOURCES})
 target_include_directories(kartopt_lib PUBLIC
   "${CMAKE_CURRENT_SOURCE_DIR}/src" "${CMAKE_CURRENT_BINARY_DIR}/generated")
-target_link_libraries(kartopt_lib PUBLIC
-  NLopt::nlopt CHOLMOD::CHOLMOD PkgConfig::LAPACKE PkgConfig::OPENBLAS
+set(KO_LIB_DEPS NLopt::nlopt CHOLMOD::CHOLMOD PkgConfig::LAPACKE PkgConfig::OPENBLAS
   PkgConfig::ARPACK PkgConfig::SQLITE3 PkgConfig::FYAML PkgConfig::JANSSON
-  PkgConfig::GSL Threads::Threads m ${CMAKE_DL_LIBS})
+  PkgConfig::GSL)
+
+# --- libraries from their static archives: a shorter start-up --------------
+# Each shared library costs every process its mapping and its symbol
+# relocations before main (docs/architecture.md, "Start-up").  The archives
+# that Debian's -dev packages ship (CHOLMOD and its orderings, LAPACKE,
+# ARPACK, SQLite, GSL, libfyaml, Jansson) are linked instead: the same code,
+# and their BLAS and LAPACK calls go to OpenBLAS as before (OpenBLAS preceded
+# the reference liblapack/libblas in the search order).  The program also
+# takes OpenBLAS from its archive (below).  NLopt (no archive), METIS,
+# gfortran and libgomp stay shared.  Off, or in the sanitizer and fuzzing
+# builds, every library is shared.
+option(KO_STATIC_LIBS "Link the leaf libraries from their static archives (start-up)" ON)
+if(KO_STATIC_LIBS AND NOT KO_SANITIZE AND NOT KO_FUZZ)
+  set(ko_archives "")
+  set(ko_archives_found TRUE)
+  foreach(n cholmod amd camd colamd ccolamd suitesparseconfig lapacke arpack sqlite3 gsl
+            fyaml jansson)
+    find_library(KO_ARCHIVE_${n} NAMES lib${n}.a)
+    mark_as_advanced(KO_ARCHIVE_${n})
+    if(NOT KO_ARCHIVE_${n})
+      set(ko_archives_found FALSE)
+      message(STATUS "kartopt: no lib${n}.a, every library linked shared")
+      break()
+    endif()
+    list(APPEND ko_archives "${KO_ARCHIVE_${n}}")
+  endforeach()
+  find_library(KO_METIS_LIBRARY NAMES metis libmetis.so.5)
+  mark_as_advanced(KO_METIS_LIBRARY)
+  if(ko_archives_found AND NOT KO_METIS_LIBRARY)
+    message(STATUS "kartopt: no METIS library found, every library linked shared")
+  elseif(ko_archives_found)
+    # The program (target property KO_STATIC_OPENBLAS) takes OpenBLAS from
+    # its archive too, when there is one: 16 065 symbol relocations fewer at
+    # start-up, at 30 MB of program (its DYNAMIC_ARCH tables keep every
+    # kernel); the tests and benchmarks keep the shared libopenblas.so.0, the
+    # same objects (OpenBLAS links its .so from its .a).  The archives come
+    # first, then what resolves what they leave: BLAS, LAPACK and CBLAS
+    # (OpenBLAS), METIS, the Fortran run time, OpenMP.
+    find_library(KO_ARCHIVE_openblas NAMES libopenblas.a
+      HINTS ${OPENBLAS_LIBRARY_DIRS} NO_DEFAULT_PATH)
+    mark_as_advanced(KO_ARCHIVE_openblas)
+    set(ko_openblas PkgConfig::OPENBLAS)
+    if(KO_ARCHIVE_openblas)
+      set(ko_openblas "$<IF:$<BOOL:$<TARGET_PROPERTY:KO_STATIC_OPENBLAS>>,${KO_ARCHIVE_openblas},PkgConfig::OPENBLAS>")
+    endif()
+    set(KO_LIB_DEPS NLopt::nlopt ${ko_archives} ${ko_openblas} "${KO_METIS_LIBRARY}"
+      gfortran gomp)
+    foreach(t PkgConfig::LAPACKE PkgConfig::ARPACK PkgConfig::SQLITE3 PkgConfig::FYAML
+              PkgConfig::JANSSON PkgConfig::GSL CHOLMOD::CHOLMOD)
+      target_include_directories(kartopt_lib PUBLIC
+        $<TARGET_PROPERTY:${t},INTERFACE_INCLUDE_DIRECTORIES>)
+    endforeach()
+    set(ko_msg "CHOLMOD, LAPACKE, ARPACK, SQLite, GSL, libfyaml, Jansson")
+    if(KO_ARCHIVE_openblas)
+      string(APPEND ko_msg " (and, in the program, OpenBLAS)")
+    endif()
+    message(STATUS "kartopt: ${ko_msg} from static archives")
+  endif()
+endif()
+target_link_libraries(kartopt_lib PUBLIC ${KO_LIB_DEPS} Threads::Threads m ${CMAKE_DL_LIBS})
 target_compile_definitions(kartopt_lib PUBLIC
   KO_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 target_compile_definitions(kartopt_lib PRIVATE
@@ -137,6 +196,7 @@ configure_file("${CMAKE_CURRENT_BINARY_DIR}/generated/commands.h.in"
   "${CMAKE_CURRENT_BINARY_DIR}/generated/commands.h" COPYONLY)
 add_executable(kartopt ${KO_CLI_OTHER})
 target_link_libraries(kartopt PRIVATE kartopt_lib)
+set_target_properties(kartopt PROPERTIES KO_STATIC_OPENBLAS ON)
 
 enable_testing()
 add_subdirectory(tests)
