@@ -5,6 +5,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "core/elementary.h"
 #include "vehicle/dyn_impl.h"
 
 void ko_sim_options_default(ko_sim_options *o) {
@@ -124,14 +125,13 @@ static void contact_kinematics(const ko_sim *s, double vmin, int paper, const do
       cs[i] = cs_steer[i];
       sn[i] = sn_steer[i];
     } else {
-      cs[i] = cos(h);
-      sn[i] = sin(h);
+      ko_sincos(h, &sn[i], &cs[i]);
     }
     double vpx = vx - r * s->pos[i][1], vpy = vy + r * s->pos[i][0];
     double vl = cs[i] * vpx + sn[i] * vpy, vt = -sn[i] * vpx + cs[i] * vpy;
     double den = fmax(fabs(vl), vmin);
     vlong[i] = vl;
-    alpha[i] = atan(vt / den);
+    alpha[i] = ko_atan(vt / den);
     kappa[i] = (i >= 2 && !paper) ? (om * rw - vl) / den : 0.0;
   }
 }
@@ -174,8 +174,9 @@ ko_status ko_dyn_eval(ko_sim *s, const ko_sim_options *opt, int paper, const dou
   /* the front wheels' cosines and sines, for the hub heights and the
    * contact-patch kinematics; the rear wheels do not steer: cos 0 = 1,
    * sin 0 = 0 exactly */
-  const double cs_steer[4] = {cos(ev->wheel_rad[0]), cos(ev->wheel_rad[1]), 1.0, 1.0};
-  const double sn_steer[4] = {sin(ev->wheel_rad[0]), sin(ev->wheel_rad[1]), 0.0, 0.0};
+  double cs_steer[4] = {0.0, 0.0, 1.0, 1.0}, sn_steer[4] = {0.0, 0.0, 0.0, 0.0};
+  ko_sincos(ev->wheel_rad[0], &sn_steer[0], &cs_steer[0]);
+  ko_sincos(ev->wheel_rad[1], &sn_steer[1], &cs_steer[1]);
   double dz[2];
   ko_steering_hub_heights_cs(&v->steering, cs_steer, sn_steer, dz);
   ev->s_m[0] = dz[0];
@@ -243,11 +244,13 @@ ko_status ko_dyn_eval(ko_sim *s, const ko_sim_options *opt, int paper, const dou
     sumFx = F_ctrl + F_drag;
     sumFy = 0;
     Mz = 0;
-    for (int i = 0; i < KO_NWHEELS; i++) {
-      double Fz = ev->loads.Fz_N[i], fx = 0, fy = 0;
+    for (int i = 0; i < KO_NWHEELS; i++)
       ev->camber_rad[i] = ev->loads.roll_rad + ev->defl.camber_rad[i];
-      ko_tire_forces_camber(&v->tire[i < 2 ? 0 : 1], Fz, alpha[i], kappa[i],
-                            ev->camber_rad[i], &fx, &fy);
+    double fx4[4], fy4[4];
+    ko_tire_forces_four(&v->tire[0], &v->tire[1], ev->loads.Fz_N, alpha, kappa, ev->camber_rad,
+                        fx4, fy4);
+    for (int i = 0; i < KO_NWHEELS; i++) {
+      double Fz = ev->loads.Fz_N[i], fx = fx4[i], fy = fy4[i];
       if (Fz > 0 && v->rolling_resistance > 0)
         fx -= v->rolling_resistance * Fz * smooth_sign(vlong[i], 0.1);
       ev->Fx[i] = fx;
@@ -328,8 +331,10 @@ ko_status ko_dyn_eval(ko_sim *s, const ko_sim_options *opt, int paper, const dou
   ev->torque_N_m = T;
 
   const double psi = x[KO_S_YAW];
-  dx[KO_S_X] = vx * cos(psi) - vy * sin(psi);
-  dx[KO_S_Y] = vx * sin(psi) + vy * cos(psi);
+  double cpsi, spsi;
+  ko_sincos(psi, &spsi, &cpsi);
+  dx[KO_S_X] = vx * cpsi - vy * spsi;
+  dx[KO_S_Y] = vx * spsi + vy * cpsi;
   dx[KO_S_YAW] = r;
   dx[KO_S_VX] = ev->ax + r * vy;
   dx[KO_S_VY] = ev->ay - r * vx;

@@ -4,10 +4,23 @@
  * model with a friction ellipse, and Pacejka's Magic Formula (Tyre and
  * Vehicle Dynamics, 3rd ed. 2012, sec. 4.3.2) with load sensitivity and the
  * combined-slip weighting functions G_xa, G_yk.  Equations in docs/vehicle.md. */
+/* The two tires of an axle are evaluated together, lane by lane in loops
+ * of two with no branch and no call (the elementary functions of
+ * core/elementary.h are inlined), which GCC vectorises.  GCC if-converts
+ * the selects of such a loop only without trapping-math, and vectorises
+ * sqrt only without math-errno: neither flag changes a value (the first
+ * concerns floating-point exception flags, the second errno), unlike
+ * -ffast-math, which is not used. */
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC optimize("no-trapping-math", "no-math-errno")
+#endif
 #include <math.h>
 #include <string.h>
 
+#include "core/elementary.h"
 #include "vehicle/vehicle.h"
+
+enum { LANES = 2 }; /* the two tires of an axle, evaluated together */
 
 void ko_tire_defaults(ko_tire *t, int rear) {
   memset(t, 0, sizeof *t);
@@ -73,8 +86,8 @@ double ko_tire_radial_stiffness(const ko_tire *t, double vx_m_per_s) {
  * Fx =  Fz_eff clamp(C_kappa kappa, +-mu_x)
  * if (Fx/Fx_max)^2 + (Fy/Fy_max)^2 > 1 both are scaled onto the ellipse,
  * Fx_max = mu_x Fz_eff, Fy_max = c_alpha alpha_sat Fz_eff. */
-static void bilinear_forces(const ko_tire *t, double Fz, double alpha, double kappa,
-                            double gamma, double *Fx, double *Fy) {
+static void bilinear_one(const ko_tire *t, double Fz, double alpha, double kappa,
+                         double gamma, double *Fx, double *Fy) {
   (void)gamma; /* the paper's model has no camber term */
   double fz = Fz < t->bl_fz_sat_N ? Fz : t->bl_fz_sat_N;
   double a = alpha, as = t->bl_alpha_sat_rad;
@@ -98,6 +111,12 @@ static void bilinear_forces(const ko_tire *t, double Fz, double alpha, double ka
   *Fy = fy;
 }
 
+static void bilinear_forces(const ko_tire *t, const double Fz[LANES], const double alpha[LANES],
+                            const double kappa[LANES], const double gamma[LANES],
+                            double Fx[LANES], double Fy[LANES]) {
+  for (int i = 0; i < LANES; i++) bilinear_one(t, Fz[i], alpha[i], kappa[i], gamma[i], &Fx[i], &Fy[i]);
+}
+
 /* ---- Magic Formula (Pacejka 2012, eqs. 4.E1-4.E67 without the
  * non-camber shifts and turn slip; the coefficients Lot & Dal Bianco 2016
  * give; the camber terms and pDy2 in the form of Pacejka 2006, eqs.
@@ -116,52 +135,82 @@ static void bilinear_forces(const ko_tire *t, double Fz, double alpha, double ka
  *           Fx0 = Dx sin(Cx atan(Bx k - Ex (Bx k - atan(Bx k))))
  * combined: G_xa = cos(rCx1 atan(rBx1 a)), G_yk = cos(rCy1 atan(rBy1 k)),
  *           Fx = G_xa Fx0, Fy = G_yk Fy0. */
-static double mf_curve(double B, double C, double D, double E, double s) {
+KO_ELEM_INLINE double mf_curve(double B, double C, double D, double E, double s) {
   double Bs = B * s;
-  return D * sin(C * atan(Bs - E * (Bs - atan(Bs))));
+  return D * ko_sin(C * ko_atan(Bs - E * (Bs - ko_atan(Bs))));
 }
 
-/* sin(c atan(u)) and cos(c atan(u)), with the algebraic forms of the
- * coefficients the Lot 2016 set uses: sin(2 atan u) = 2u / (1 + u^2),
+/* sin(c atan(u)) and cos(c atan(u)) on the lanes, with the algebraic forms
+ * of the coefficients the Lot 2016 set uses: sin(2 atan u) = 2u / (1 + u^2),
  * cos(atan u) = 1 / sqrt(1 + u^2) (the same values to rounding, two and one
- * transcendental calls fewer). */
-static double sin_c_atan(double c, double u) {
-  return c == 2.0 ? 2.0 * u / (1.0 + u * u) : sin(c * atan(u));
+ * transcendental calls fewer).  c is the same on every lane (one tire), so
+ * the choice is made once, outside the loops. */
+static void sin_c_atan(double c, const double u[LANES], double out[LANES]) {
+  if (c == 2.0)
+    for (int i = 0; i < LANES; i++) out[i] = 2.0 * u[i] / (1.0 + u[i] * u[i]);
+  else
+    for (int i = 0; i < LANES; i++) out[i] = ko_sin(c * ko_atan(u[i]));
 }
-static double cos_c_atan(double c, double u) {
-  return c == 1.0 ? 1.0 / sqrt(1.0 + u * u) : cos(c * atan(u));
+static void cos_c_atan(double c, const double u[LANES], double out[LANES]) {
+  if (c == 1.0)
+    for (int i = 0; i < LANES; i++) out[i] = 1.0 / sqrt(1.0 + u[i] * u[i]);
+  else
+    for (int i = 0; i < LANES; i++) out[i] = ko_cos(c * ko_atan(u[i]));
 }
 
-static void magic_forces(const ko_tire *t, double Fz, double alpha, double kappa,
-                         double gamma, double *Fx, double *Fy) {
-  double fz0 = t->lambda_Fz0 * t->Fz0_N;
-  double dfz = fz0 > 0 ? (Fz - fz0) / fz0 : 0.0;
-  double fy0 = 0.0, fx0 = 0.0;
-  double ay = t->pHy3 * gamma - alpha;
-  double Dy = (t->pDy1 + t->pDy2 * dfz) * (1.0 - t->pDy3 * gamma * gamma) * Fz, Cy = t->pCy1;
-  double Ky = (t->pKy2 * fz0 > 0)
-                  ? t->pKy1 * fz0 * sin_c_atan(t->pKy4, Fz / (t->pKy2 * fz0)) *
-                        (1.0 - t->pKy3 * fabs(gamma))
-                  : 0.0;
-  double sg = ay > 0 ? 1.0 : ay < 0 ? -1.0 : 0.0;
-  double Ey = t->pEy1 * (1.0 - (t->pEy3 + t->pEy4 * gamma) * sg);
-  if (Ey > 1.0) Ey = 1.0; /* Pacejka 2012: E <= 1 */
-  if (Dy > 0 && Cy != 0 && Ky != 0)
-    fy0 = mf_curve(Ky / (Cy * Dy), Cy, Dy, Ey, ay) + Fz * (t->pVy3 + t->pVy4 * dfz) * gamma;
+/* The Magic Formula on the lanes, one tire t on each.  Every lane computes
+ * every term (a lane whose inputs are invalid is discarded by the caller);
+ * the conditions of the equations are selects. */
+static void magic_forces(const ko_tire *t, const double Fz[LANES], const double alpha[LANES],
+                         const double kappa[LANES], const double gamma[LANES],
+                         double Fx[LANES], double Fy[LANES]) {
+  const double fz0 = t->lambda_Fz0 * t->Fz0_N, Cy = t->pCy1, Cx = t->pCx1;
+  const int fz0_pos = fz0 > 0, ky_pos = t->pKy2 * fz0 > 0;
+  double dfz[LANES], u[LANES], sk[LANES], fy0[LANES];
+  for (int i = 0; i < LANES; i++) {
+    double d = (Fz[i] - fz0) / fz0;
+    dfz[i] = fz0_pos ? d : 0.0;
+    u[i] = Fz[i] / (t->pKy2 * fz0);
+  }
+  sin_c_atan(t->pKy4, u, sk);
+  for (int i = 0; i < LANES; i++) {
+    double g = gamma[i], ay = t->pHy3 * g - alpha[i];
+    double Dy = (t->pDy1 + t->pDy2 * dfz[i]) * (1.0 - t->pDy3 * g * g) * Fz[i];
+    /* where pKy2 Fz0' <= 0 the equations set K_y = 0, so F_y0 = 0: ky_pos */
+    double Ky = t->pKy1 * fz0 * sk[i] * (1.0 - t->pKy3 * fabs(g));
+    double sg = ay > 0 ? 1.0 : ay < 0 ? -1.0 : 0.0;
+    double Ey = t->pEy1 * (1.0 - (t->pEy3 + t->pEy4 * g) * sg);
+    Ey = Ey > 1.0 ? 1.0 : Ey; /* Pacejka 2012: E <= 1 */
+    double f = mf_curve(Ky / (Cy * Dy), Cy, Dy, Ey, ay) + Fz[i] * (t->pVy3 + t->pVy4 * dfz[i]) * g;
+    fy0[i] = ky_pos & (Dy > 0) & (Cy != 0) & (Ky != 0) ? f : 0.0;
+  }
   /* No longitudinal slip (the front tires, the paper mode): Fx0 = D sin(0)
-   * = 0 and G_yk = cos(0) = 1 exactly, so those terms are skipped. */
-  if (kappa == 0.0) {
-    *Fx = 0.0;
-    *Fy = fy0;
+   * = 0 and G_yk = cos(0) = 1 exactly, so those terms are skipped on an
+   * axle without slip, and selected away on a lane without it. */
+  if (kappa[0] == 0.0 && kappa[1] == 0.0) {
+    for (int i = 0; i < LANES; i++) {
+      Fx[i] = 0.0;
+      Fy[i] = fy0[i];
+    }
     return;
   }
-  double Dx = t->pDx1 * Fz, Cx = t->pCx1;
-  double Kx = Fz * (t->pKx1 + t->pKx2 * dfz) * exp(t->pKx3 * dfz);
-  if (Dx > 0 && Cx != 0 && Kx != 0) fx0 = mf_curve(Kx / (Cx * Dx), Cx, Dx, t->pEx1, kappa);
-  double Gxa = cos_c_atan(t->rCx1, t->rBx1 * alpha);
-  double Gyk = cos_c_atan(t->rCy1, t->rBy1 * kappa);
-  *Fx = Gxa * fx0;
-  *Fy = Gyk * fy0;
+  double ek[LANES], ua[LANES], uk[LANES], gxa[LANES], gyk[LANES];
+  for (int i = 0; i < LANES; i++) {
+    ek[i] = ko_exp(t->pKx3 * dfz[i]);
+    ua[i] = t->rBx1 * alpha[i];
+    uk[i] = t->rBy1 * kappa[i];
+  }
+  cos_c_atan(t->rCx1, ua, gxa);
+  cos_c_atan(t->rCy1, uk, gyk);
+  for (int i = 0; i < LANES; i++) {
+    double Dx = t->pDx1 * Fz[i];
+    double Kx = Fz[i] * (t->pKx1 + t->pKx2 * dfz[i]) * ek[i];
+    double f = mf_curve(Kx / (Cx * Dx), Cx, Dx, t->pEx1, kappa[i]);
+    double fx0 = (Dx > 0) & (Cx != 0) & (Kx != 0) ? f : 0.0;
+    int slip = kappa[i] != 0.0;
+    Fx[i] = slip ? gxa[i] * fx0 : 0.0;
+    Fy[i] = slip ? gyk[i] * fy0[i] : fy0[i];
+  }
 }
 
 /* Largest |Fx| of the bilinear tire at slip angle alpha: with the slip
@@ -180,15 +229,18 @@ static double bilinear_peak_fx(const ko_tire *t, double Fz, double alpha) {
  * C_x >= 1 (C atan(.) reaches pi/2), else sin(C_x pi/2). */
 static double magic_peak_fx(const ko_tire *t, double Fz, double alpha) {
   double Cx = t->pCx1, Dx = t->pDx1 * Fz;
-  double peak = Cx >= 1.0 ? 1.0 : sin(0.5 * KO_PI * fabs(Cx));
-  return fabs(cos_c_atan(t->rCx1, t->rBx1 * alpha) * Dx * peak);
+  double peak = Cx >= 1.0 ? 1.0 : ko_sin(0.5 * KO_PI * fabs(Cx));
+  const double u[LANES] = {t->rBx1 * alpha, t->rBx1 * alpha};
+  double g[LANES];
+  cos_c_atan(t->rCx1, u, g);
+  return fabs(g[0] * Dx * peak);
 }
 
-typedef void (*tire_force_fn)(const ko_tire *, double, double, double, double, double *,
-                              double *);
+typedef void (*tire_force_fn)(const ko_tire *, const double *, const double *, const double *,
+                              const double *, double *, double *);
 typedef double (*tire_peak_fn)(const ko_tire *, double, double);
 static const struct {
-  tire_force_fn forces;
+  tire_force_fn forces; /* the lanes' forces, each lane a tire t */
   tire_peak_fn peak_fx;
 } tire_models[] = {
     [KO_TIRE_BILINEAR] = {bilinear_forces, bilinear_peak_fx},
@@ -203,16 +255,38 @@ double ko_tire_peak_fx(const ko_tire *t, double Fz_N, double slip_angle_rad) {
   return isfinite(f) ? f : 0.0;
 }
 
+/* The forces of the lanes' tires (one ko_tire t): zero where a lane's load
+ * is not positive, an input is not finite, or a force comes out so. */
+static void axle_forces(const ko_tire *t, const double Fz[LANES], const double alpha[LANES],
+                        const double kappa[LANES], const double gamma[LANES], double Fx[LANES],
+                        double Fy[LANES]) {
+  double fx[LANES] = {0.0, 0.0}, fy[LANES] = {0.0, 0.0};
+  if ((unsigned)t->model < sizeof tire_models / sizeof tire_models[0])
+    tire_models[t->model].forces(t, Fz, alpha, kappa, gamma, fx, fy);
+  for (int i = 0; i < LANES; i++) {
+    int ok = (Fz[i] > 0) & (isfinite(Fz[i]) != 0) & (isfinite(alpha[i]) != 0) &
+             (isfinite(kappa[i]) != 0) & (isfinite(gamma[i]) != 0);
+    Fx[i] = ok & (isfinite(fx[i]) != 0) ? fx[i] : 0.0;
+    Fy[i] = ok & (isfinite(fy[i]) != 0) ? fy[i] : 0.0;
+  }
+}
+
+void ko_tire_forces_four(const ko_tire *front, const ko_tire *rear, const double Fz_N[4],
+                         const double slip_angle_rad[4], const double slip_ratio[4],
+                         const double camber_rad[4], double Fx_N[4], double Fy_N[4]) {
+  axle_forces(front, Fz_N, slip_angle_rad, slip_ratio, camber_rad, Fx_N, Fy_N);
+  axle_forces(rear, Fz_N + 2, slip_angle_rad + 2, slip_ratio + 2, camber_rad + 2, Fx_N + 2,
+              Fy_N + 2);
+}
+
 void ko_tire_forces_camber(const ko_tire *t, double Fz_N, double slip_angle_rad,
                            double slip_ratio, double camber_rad, double *Fx_N, double *Fy_N) {
-  double fx = 0.0, fy = 0.0;
-  if (Fz_N > 0 && isfinite(Fz_N) && isfinite(slip_angle_rad) && isfinite(slip_ratio) &&
-      isfinite(camber_rad) && (unsigned)t->model < sizeof tire_models / sizeof tire_models[0])
-    tire_models[t->model].forces(t, Fz_N, slip_angle_rad, slip_ratio, camber_rad, &fx, &fy);
-  if (!isfinite(fx)) fx = 0.0;
-  if (!isfinite(fy)) fy = 0.0;
-  *Fx_N = fx;
-  *Fy_N = fy;
+  const double Fz[LANES] = {Fz_N, Fz_N}, a[LANES] = {slip_angle_rad, slip_angle_rad};
+  const double k[LANES] = {slip_ratio, slip_ratio}, g[LANES] = {camber_rad, camber_rad};
+  double fx[LANES], fy[LANES];
+  axle_forces(t, Fz, a, k, g, fx, fy);
+  *Fx_N = fx[0];
+  *Fy_N = fy[0];
 }
 
 void ko_tire_forces(const ko_tire *t, double Fz_N, double slip_angle_rad, double slip_ratio,

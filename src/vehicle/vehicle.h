@@ -63,6 +63,14 @@ void ko_tire_forces(const ko_tire *t, double Fz_N, double slip_angle_rad, double
  * camber_rad = 0 gives ko_tire_forces exactly. */
 void ko_tire_forces_camber(const ko_tire *t, double Fz_N, double slip_angle_rad,
                            double slip_ratio, double camber_rad, double *Fx_N, double *Fy_N);
+/* ko_tire_forces_camber of the four wheels in one pass (wheel order FL,
+ * FR, RL, RR; front the tire of wheels 0 and 1, rear of 2 and 3): the two
+ * tires of an axle are evaluated together, in loops the compiler
+ * vectorises, with the same values as four ko_tire_forces_camber calls,
+ * bit for bit. */
+void ko_tire_forces_four(const ko_tire *front, const ko_tire *rear, const double Fz_N[4],
+                         const double slip_angle_rad[4], const double slip_ratio[4],
+                         const double camber_rad[4], double Fx_N[4], double Fy_N[4]);
 /* The largest longitudinal force (N, >= 0) the tire can transmit at load
  * Fz_N and slip angle slip_angle_rad, over all slip ratios (Magic Formula:
  * G_xa(alpha) D_x; bilinear: mu_x Fz / sqrt(1 + (alpha/alpha_sat)^2), its
