@@ -2,6 +2,11 @@
  * (DESIGN.md 3.8, paper eq. 1), the steering command to the front wheels,
  * and the algebraic loop between accelerations and elastic load transfer.
  * Equations and sources: docs/dynamics.md sections 1-3. */
+/* ko_atan's selects are if-converted, and its loop vectorised, only
+ * without trapping-math, a flag that changes no value (src/vehicle/tire.c) */
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC optimize("no-trapping-math")
+#endif
 #include <math.h>
 #include <string.h>
 
@@ -115,6 +120,7 @@ static void contact_kinematics(const ko_sim *s, double vmin, int paper, const do
                                double vlong[4]) {
   const double vx = x[KO_S_VX], vy = x[KO_S_VY], r = x[KO_S_R], om = x[KO_S_OMEGA];
   const double rw = s->veh.tire[1].radius_m;
+  double tan_alpha[4];
   for (int i = 0; i < KO_NWHEELS; i++) {
     /* a rear wheel without toe: cos 0 = 1, sin 0 = 0 exactly */
     double h = (i < 2 ? wheel_rad[i] : 0.0) + toe_rad[i];
@@ -125,15 +131,18 @@ static void contact_kinematics(const ko_sim *s, double vmin, int paper, const do
       cs[i] = cs_steer[i];
       sn[i] = sn_steer[i];
     } else {
-      ko_sincos(h, &sn[i], &cs[i]);
+      cs[i] = cos(h);
+      sn[i] = sin(h);
     }
     double vpx = vx - r * s->pos[i][1], vpy = vy + r * s->pos[i][0];
     double vl = cs[i] * vpx + sn[i] * vpy, vt = -sn[i] * vpx + cs[i] * vpy;
     double den = fmax(fabs(vl), vmin);
     vlong[i] = vl;
-    alpha[i] = ko_atan(vt / den);
+    tan_alpha[i] = vt / den;
     kappa[i] = (i >= 2 && !paper) ? (om * rw - vl) / den : 0.0;
   }
+  /* the four slip angles in one loop the compiler vectorises */
+  for (int i = 0; i < KO_NWHEELS; i++) alpha[i] = ko_atan(tan_alpha[i]);
 }
 
 /* The elastic chassis' hub deflections (docs/vehicle.md 3.5) under this
@@ -174,9 +183,8 @@ ko_status ko_dyn_eval(ko_sim *s, const ko_sim_options *opt, int paper, const dou
   /* the front wheels' cosines and sines, for the hub heights and the
    * contact-patch kinematics; the rear wheels do not steer: cos 0 = 1,
    * sin 0 = 0 exactly */
-  double cs_steer[4] = {0.0, 0.0, 1.0, 1.0}, sn_steer[4] = {0.0, 0.0, 0.0, 0.0};
-  ko_sincos(ev->wheel_rad[0], &sn_steer[0], &cs_steer[0]);
-  ko_sincos(ev->wheel_rad[1], &sn_steer[1], &cs_steer[1]);
+  const double cs_steer[4] = {cos(ev->wheel_rad[0]), cos(ev->wheel_rad[1]), 1.0, 1.0};
+  const double sn_steer[4] = {sin(ev->wheel_rad[0]), sin(ev->wheel_rad[1]), 0.0, 0.0};
   double dz[2];
   ko_steering_hub_heights_cs(&v->steering, cs_steer, sn_steer, dz);
   ev->s_m[0] = dz[0];
@@ -331,10 +339,8 @@ ko_status ko_dyn_eval(ko_sim *s, const ko_sim_options *opt, int paper, const dou
   ev->torque_N_m = T;
 
   const double psi = x[KO_S_YAW];
-  double cpsi, spsi;
-  ko_sincos(psi, &spsi, &cpsi);
-  dx[KO_S_X] = vx * cpsi - vy * spsi;
-  dx[KO_S_Y] = vx * spsi + vy * cpsi;
+  dx[KO_S_X] = vx * cos(psi) - vy * sin(psi);
+  dx[KO_S_Y] = vx * sin(psi) + vy * cos(psi);
   dx[KO_S_YAW] = r;
   dx[KO_S_VX] = ev->ax + r * vy;
   dx[KO_S_VY] = ev->ay - r * vx;

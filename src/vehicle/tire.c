@@ -4,8 +4,8 @@
  * model with a friction ellipse, and Pacejka's Magic Formula (Tyre and
  * Vehicle Dynamics, 3rd ed. 2012, sec. 4.3.2) with load sensitivity and the
  * combined-slip weighting functions G_xa, G_yk.  Equations in docs/vehicle.md. */
-/* The two tires of an axle are evaluated together, lane by lane in loops
- * of two with no branch and no call (the elementary functions of
+/* The tires of the four wheels are evaluated together, lane by lane in
+ * loops with no branch and no call (the elementary functions of
  * core/elementary.h are inlined), which GCC vectorises.  GCC if-converts
  * the selects of such a loop only without trapping-math, and vectorises
  * sqrt only without math-errno: neither flag changes a value (the first
@@ -20,7 +20,7 @@
 #include "core/elementary.h"
 #include "vehicle/vehicle.h"
 
-enum { LANES = 2 }; /* the two tires of an axle, evaluated together */
+enum { LANES = 4 }; /* the most tires evaluated together: the four wheels */
 
 void ko_tire_defaults(ko_tire *t, int rear) {
   memset(t, 0, sizeof *t);
@@ -111,10 +111,9 @@ static void bilinear_one(const ko_tire *t, double Fz, double alpha, double kappa
   *Fy = fy;
 }
 
-static void bilinear_forces(const ko_tire *t, const double Fz[LANES], const double alpha[LANES],
-                            const double kappa[LANES], const double gamma[LANES],
-                            double Fx[LANES], double Fy[LANES]) {
-  for (int i = 0; i < LANES; i++) bilinear_one(t, Fz[i], alpha[i], kappa[i], gamma[i], &Fx[i], &Fy[i]);
+static void bilinear_forces(const ko_tire *t, int n, const double *Fz, const double *alpha,
+                            const double *kappa, const double *gamma, double *Fx, double *Fy) {
+  for (int i = 0; i < n; i++) bilinear_one(t, Fz[i], alpha[i], kappa[i], gamma[i], &Fx[i], &Fy[i]);
 }
 
 /* ---- Magic Formula (Pacejka 2012, eqs. 4.E1-4.E67 without the
@@ -140,69 +139,112 @@ KO_ELEM_INLINE double mf_curve(double B, double C, double D, double E, double s)
   return D * ko_sin(C * ko_atan(Bs - E * (Bs - ko_atan(Bs))));
 }
 
-/* sin(c atan(u)) and cos(c atan(u)) on the lanes, with the algebraic forms
- * of the coefficients the Lot 2016 set uses: sin(2 atan u) = 2u / (1 + u^2),
- * cos(atan u) = 1 / sqrt(1 + u^2) (the same values to rounding, two and one
- * transcendental calls fewer).  c is the same on every lane (one tire), so
- * the choice is made once, outside the loops. */
-static void sin_c_atan(double c, const double u[LANES], double out[LANES]) {
-  if (c == 2.0)
-    for (int i = 0; i < LANES; i++) out[i] = 2.0 * u[i] / (1.0 + u[i] * u[i]);
-  else
-    for (int i = 0; i < LANES; i++) out[i] = ko_sin(c * ko_atan(u[i]));
-}
-static void cos_c_atan(double c, const double u[LANES], double out[LANES]) {
-  if (c == 1.0)
-    for (int i = 0; i < LANES; i++) out[i] = 1.0 / sqrt(1.0 + u[i] * u[i]);
-  else
-    for (int i = 0; i < LANES; i++) out[i] = ko_cos(c * ko_atan(u[i]));
+/* The parameters of the lateral equations lane by lane (each lane may be
+ * another tire), so that the lanes' loop reads them as arrays. */
+typedef struct {
+  double fz0[LANES]; /* Fz0' = lambda_Fz0 Fz0, N */
+  double pHy3[LANES], pDy1[LANES], pDy2[LANES], pDy3[LANES], pCy1[LANES], pKy1[LANES];
+  double pKy2[LANES], pKy3[LANES], pKy4[LANES], pEy1[LANES], pEy3[LANES], pEy4[LANES];
+  double pVy3[LANES], pVy4[LANES];
+} mf_lanes;
+
+static void mf_lanes_set(mf_lanes *p, int i, const ko_tire *t) {
+  p->fz0[i] = t->lambda_Fz0 * t->Fz0_N;
+  p->pHy3[i] = t->pHy3;
+  p->pDy1[i] = t->pDy1;
+  p->pDy2[i] = t->pDy2;
+  p->pDy3[i] = t->pDy3;
+  p->pCy1[i] = t->pCy1;
+  p->pKy1[i] = t->pKy1;
+  p->pKy2[i] = t->pKy2;
+  p->pKy3[i] = t->pKy3;
+  p->pKy4[i] = t->pKy4;
+  p->pEy1[i] = t->pEy1;
+  p->pEy3[i] = t->pEy3;
+  p->pEy4[i] = t->pEy4;
+  p->pVy3[i] = t->pVy3;
+  p->pVy4[i] = t->pVy4;
 }
 
-/* The Magic Formula on the lanes, one tire t on each.  Every lane computes
+/* sin(c atan(u)) and cos(c atan(u)) on n lanes, with the algebraic forms
+ * of the coefficients the Lot 2016 set uses: sin(2 atan u) = 2u / (1 + u^2),
+ * cos(atan u) = 1 / sqrt(1 + u^2) (the same values to rounding, two and one
+ * transcendental calls fewer).  sin_c_atan takes c per lane and evaluates
+ * the general form only where a lane needs it; cos_c_atan one c for all. */
+KO_ELEM_INLINE void sin_c_atan(int n, const double *c, const double *u, double *out) {
+  int algebraic = 1;
+  for (int i = 0; i < n; i++) algebraic &= c[i] == 2.0;
+  if (algebraic) {
+    for (int i = 0; i < n; i++) out[i] = 2.0 * u[i] / (1.0 + u[i] * u[i]);
+    return;
+  }
+  for (int i = 0; i < n; i++) {
+    double a = 2.0 * u[i] / (1.0 + u[i] * u[i]), g = ko_sin(c[i] * ko_atan(u[i]));
+    out[i] = c[i] == 2.0 ? a : g;
+  }
+}
+KO_ELEM_INLINE void cos_c_atan(int n, double c, const double *u, double *out) {
+  if (c == 1.0)
+    for (int i = 0; i < n; i++) out[i] = 1.0 / sqrt(1.0 + u[i] * u[i]);
+  else
+    for (int i = 0; i < n; i++) out[i] = ko_cos(c * ko_atan(u[i]));
+}
+
+/* The pure lateral force F_y0 and dfz of n lanes.  Every lane computes
  * every term (a lane whose inputs are invalid is discarded by the caller);
  * the conditions of the equations are selects. */
-static void magic_forces(const ko_tire *t, const double Fz[LANES], const double alpha[LANES],
-                         const double kappa[LANES], const double gamma[LANES],
-                         double Fx[LANES], double Fy[LANES]) {
-  const double fz0 = t->lambda_Fz0 * t->Fz0_N, Cy = t->pCy1, Cx = t->pCx1;
-  const int fz0_pos = fz0 > 0, ky_pos = t->pKy2 * fz0 > 0;
-  double dfz[LANES], u[LANES], sk[LANES], fy0[LANES];
-  for (int i = 0; i < LANES; i++) {
-    double d = (Fz[i] - fz0) / fz0;
-    dfz[i] = fz0_pos ? d : 0.0;
-    u[i] = Fz[i] / (t->pKy2 * fz0);
+KO_ELEM_INLINE void mf_lateral(const mf_lanes *p, int n, const double *Fz, const double *alpha,
+                               const double *gamma, double *dfz, double *fy0) {
+  double u[LANES], sk[LANES];
+  for (int i = 0; i < n; i++) {
+    double fz0 = p->fz0[i], d = (Fz[i] - fz0) / fz0;
+    dfz[i] = fz0 > 0 ? d : 0.0;
+    u[i] = Fz[i] / (p->pKy2[i] * fz0);
   }
-  sin_c_atan(t->pKy4, u, sk);
-  for (int i = 0; i < LANES; i++) {
-    double g = gamma[i], ay = t->pHy3 * g - alpha[i];
-    double Dy = (t->pDy1 + t->pDy2 * dfz[i]) * (1.0 - t->pDy3 * g * g) * Fz[i];
+  sin_c_atan(n, p->pKy4, u, sk);
+  for (int i = 0; i < n; i++) {
+    double g = gamma[i], ay = p->pHy3[i] * g - alpha[i], Cy = p->pCy1[i];
+    double Dy = (p->pDy1[i] + p->pDy2[i] * dfz[i]) * (1.0 - p->pDy3[i] * g * g) * Fz[i];
     /* where pKy2 Fz0' <= 0 the equations set K_y = 0, so F_y0 = 0: ky_pos */
-    double Ky = t->pKy1 * fz0 * sk[i] * (1.0 - t->pKy3 * fabs(g));
+    double Ky = p->pKy1[i] * p->fz0[i] * sk[i] * (1.0 - p->pKy3[i] * fabs(g));
+    int ky_pos = p->pKy2[i] * p->fz0[i] > 0;
     double sg = ay > 0 ? 1.0 : ay < 0 ? -1.0 : 0.0;
-    double Ey = t->pEy1 * (1.0 - (t->pEy3 + t->pEy4 * g) * sg);
+    double Ey = p->pEy1[i] * (1.0 - (p->pEy3[i] + p->pEy4[i] * g) * sg);
     Ey = Ey > 1.0 ? 1.0 : Ey; /* Pacejka 2012: E <= 1 */
-    double f = mf_curve(Ky / (Cy * Dy), Cy, Dy, Ey, ay) + Fz[i] * (t->pVy3 + t->pVy4 * dfz[i]) * g;
+    double f = mf_curve(Ky / (Cy * Dy), Cy, Dy, Ey, ay) +
+               Fz[i] * (p->pVy3[i] + p->pVy4[i] * dfz[i]) * g;
     fy0[i] = ky_pos & (Dy > 0) & (Cy != 0) & (Ky != 0) ? f : 0.0;
   }
-  /* No longitudinal slip (the front tires, the paper mode): Fx0 = D sin(0)
-   * = 0 and G_yk = cos(0) = 1 exactly, so those terms are skipped on an
-   * axle without slip, and selected away on a lane without it. */
-  if (kappa[0] == 0.0 && kappa[1] == 0.0) {
-    for (int i = 0; i < LANES; i++) {
+}
+
+/* The longitudinal force and the combined-slip weights of n lanes of one
+ * tire t, from mf_lateral's dfz and F_y0.  No longitudinal slip (the front
+ * tires, the paper mode): Fx0 = D sin(0) = 0 and G_yk = cos(0) = 1 exactly,
+ * so those terms are skipped where no lane slips, and selected away on a
+ * lane that does not. */
+KO_ELEM_INLINE void mf_longitudinal(const ko_tire *t, int n, const double *Fz,
+                                    const double *alpha, const double *kappa,
+                                    const double *dfz, const double *fy0, double *Fx,
+                                    double *Fy) {
+  int slips = 0;
+  for (int i = 0; i < n; i++) slips |= kappa[i] != 0.0;
+  if (!slips) {
+    for (int i = 0; i < n; i++) {
       Fx[i] = 0.0;
       Fy[i] = fy0[i];
     }
     return;
   }
+  const double Cx = t->pCx1;
   double ek[LANES], ua[LANES], uk[LANES], gxa[LANES], gyk[LANES];
-  for (int i = 0; i < LANES; i++) {
+  for (int i = 0; i < n; i++) {
     ek[i] = ko_exp(t->pKx3 * dfz[i]);
     ua[i] = t->rBx1 * alpha[i];
     uk[i] = t->rBy1 * kappa[i];
   }
-  cos_c_atan(t->rCx1, ua, gxa);
-  cos_c_atan(t->rCy1, uk, gyk);
-  for (int i = 0; i < LANES; i++) {
+  cos_c_atan(n, t->rCx1, ua, gxa);
+  cos_c_atan(n, t->rCy1, uk, gyk);
+  for (int i = 0; i < n; i++) {
     double Dx = t->pDx1 * Fz[i];
     double Kx = Fz[i] * (t->pKx1 + t->pKx2 * dfz[i]) * ek[i];
     double f = mf_curve(Kx / (Cx * Dx), Cx, Dx, t->pEx1, kappa[i]);
@@ -211,6 +253,16 @@ static void magic_forces(const ko_tire *t, const double Fz[LANES], const double 
     Fx[i] = slip ? gxa[i] * fx0 : 0.0;
     Fy[i] = slip ? gyk[i] * fy0[i] : fy0[i];
   }
+}
+
+/* The Magic Formula on n lanes of one tire t. */
+static void magic_forces(const ko_tire *t, int n, const double *Fz, const double *alpha,
+                         const double *kappa, const double *gamma, double *Fx, double *Fy) {
+  mf_lanes p;
+  double dfz[LANES], fy0[LANES];
+  for (int i = 0; i < n; i++) mf_lanes_set(&p, i, t);
+  mf_lateral(&p, n, Fz, alpha, gamma, dfz, fy0);
+  mf_longitudinal(t, n, Fz, alpha, kappa, dfz, fy0, Fx, Fy);
 }
 
 /* Largest |Fx| of the bilinear tire at slip angle alpha: with the slip
@@ -230,63 +282,80 @@ static double bilinear_peak_fx(const ko_tire *t, double Fz, double alpha) {
 static double magic_peak_fx(const ko_tire *t, double Fz, double alpha) {
   double Cx = t->pCx1, Dx = t->pDx1 * Fz;
   double peak = Cx >= 1.0 ? 1.0 : ko_sin(0.5 * KO_PI * fabs(Cx));
-  const double u[LANES] = {t->rBx1 * alpha, t->rBx1 * alpha};
-  double g[LANES];
-  cos_c_atan(t->rCx1, u, g);
-  return fabs(g[0] * Dx * peak);
+  const double u = t->rBx1 * alpha;
+  double g;
+  cos_c_atan(1, t->rCx1, &u, &g);
+  return fabs(g * Dx * peak);
 }
 
-typedef void (*tire_force_fn)(const ko_tire *, const double *, const double *, const double *,
-                              const double *, double *, double *);
+typedef void (*tire_force_fn)(const ko_tire *, int, const double *, const double *,
+                              const double *, const double *, double *, double *);
 typedef double (*tire_peak_fn)(const ko_tire *, double, double);
 static const struct {
-  tire_force_fn forces; /* the lanes' forces, each lane a tire t */
+  tire_force_fn forces; /* the forces of n <= LANES lanes of one tire */
   tire_peak_fn peak_fx;
 } tire_models[] = {
     [KO_TIRE_BILINEAR] = {bilinear_forces, bilinear_peak_fx},
     [KO_TIRE_MAGIC] = {magic_forces, magic_peak_fx},
 };
+enum { N_MODELS = sizeof tire_models / sizeof tire_models[0] };
 
 double ko_tire_peak_fx(const ko_tire *t, double Fz_N, double slip_angle_rad) {
   if (!(Fz_N > 0) || !isfinite(Fz_N) || !isfinite(slip_angle_rad) ||
-      (unsigned)t->model >= sizeof tire_models / sizeof tire_models[0])
+      (unsigned)t->model >= N_MODELS)
     return 0.0;
   double f = tire_models[t->model].peak_fx(t, Fz_N, slip_angle_rad);
   return isfinite(f) ? f : 0.0;
 }
 
-/* The forces of the lanes' tires (one ko_tire t): zero where a lane's load
- * is not positive, an input is not finite, or a force comes out so. */
-static void axle_forces(const ko_tire *t, const double Fz[LANES], const double alpha[LANES],
-                        const double kappa[LANES], const double gamma[LANES], double Fx[LANES],
-                        double Fy[LANES]) {
-  double fx[LANES] = {0.0, 0.0}, fy[LANES] = {0.0, 0.0};
-  if ((unsigned)t->model < sizeof tire_models / sizeof tire_models[0])
-    tire_models[t->model].forces(t, Fz, alpha, kappa, gamma, fx, fy);
-  for (int i = 0; i < LANES; i++) {
+/* The forces of n lanes of one tire t through its model (0 for a model
+ * out of range). */
+static void model_forces(const ko_tire *t, int n, const double *Fz, const double *alpha,
+                         const double *kappa, const double *gamma, double *Fx, double *Fy) {
+  if ((unsigned)t->model < N_MODELS) {
+    tire_models[t->model].forces(t, n, Fz, alpha, kappa, gamma, Fx, Fy);
+    return;
+  }
+  for (int i = 0; i < n; i++) Fx[i] = Fy[i] = 0.0;
+}
+
+/* Zero where a lane's load is not positive, an input is not finite, or a
+ * force came out so. */
+KO_ELEM_INLINE void guard(int n, const double *Fz, const double *alpha, const double *kappa,
+                          const double *gamma, double *Fx, double *Fy) {
+  for (int i = 0; i < n; i++) {
     int ok = (Fz[i] > 0) & (isfinite(Fz[i]) != 0) & (isfinite(alpha[i]) != 0) &
              (isfinite(kappa[i]) != 0) & (isfinite(gamma[i]) != 0);
-    Fx[i] = ok & (isfinite(fx[i]) != 0) ? fx[i] : 0.0;
-    Fy[i] = ok & (isfinite(fy[i]) != 0) ? fy[i] : 0.0;
+    Fx[i] = ok & (isfinite(Fx[i]) != 0) ? Fx[i] : 0.0;
+    Fy[i] = ok & (isfinite(Fy[i]) != 0) ? Fy[i] : 0.0;
   }
 }
 
 void ko_tire_forces_four(const ko_tire *front, const ko_tire *rear, const double Fz_N[4],
                          const double slip_angle_rad[4], const double slip_ratio[4],
                          const double camber_rad[4], double Fx_N[4], double Fy_N[4]) {
-  axle_forces(front, Fz_N, slip_angle_rad, slip_ratio, camber_rad, Fx_N, Fy_N);
-  axle_forces(rear, Fz_N + 2, slip_angle_rad + 2, slip_ratio + 2, camber_rad + 2, Fx_N + 2,
-              Fy_N + 2);
+  if (front->model == KO_TIRE_MAGIC && rear->model == KO_TIRE_MAGIC) {
+    /* the lateral equations on the four lanes at once, the longitudinal
+     * ones per axle (one tire's coefficients) */
+    mf_lanes p;
+    double dfz[4], fy0[4];
+    for (int i = 0; i < 4; i++) mf_lanes_set(&p, i, i < 2 ? front : rear);
+    mf_lateral(&p, 4, Fz_N, slip_angle_rad, camber_rad, dfz, fy0);
+    mf_longitudinal(front, 2, Fz_N, slip_angle_rad, slip_ratio, dfz, fy0, Fx_N, Fy_N);
+    mf_longitudinal(rear, 2, Fz_N + 2, slip_angle_rad + 2, slip_ratio + 2, dfz + 2, fy0 + 2,
+                    Fx_N + 2, Fy_N + 2);
+  } else {
+    model_forces(front, 2, Fz_N, slip_angle_rad, slip_ratio, camber_rad, Fx_N, Fy_N);
+    model_forces(rear, 2, Fz_N + 2, slip_angle_rad + 2, slip_ratio + 2, camber_rad + 2,
+                 Fx_N + 2, Fy_N + 2);
+  }
+  guard(4, Fz_N, slip_angle_rad, slip_ratio, camber_rad, Fx_N, Fy_N);
 }
 
 void ko_tire_forces_camber(const ko_tire *t, double Fz_N, double slip_angle_rad,
                            double slip_ratio, double camber_rad, double *Fx_N, double *Fy_N) {
-  const double Fz[LANES] = {Fz_N, Fz_N}, a[LANES] = {slip_angle_rad, slip_angle_rad};
-  const double k[LANES] = {slip_ratio, slip_ratio}, g[LANES] = {camber_rad, camber_rad};
-  double fx[LANES], fy[LANES];
-  axle_forces(t, Fz, a, k, g, fx, fy);
-  *Fx_N = fx[0];
-  *Fy_N = fy[0];
+  model_forces(t, 1, &Fz_N, &slip_angle_rad, &slip_ratio, &camber_rad, Fx_N, Fy_N);
+  guard(1, &Fz_N, &slip_angle_rad, &slip_ratio, &camber_rad, Fx_N, Fy_N);
 }
 
 void ko_tire_forces(const ko_tire *t, double Fz_N, double slip_angle_rad, double slip_ratio,

@@ -2,8 +2,11 @@
  * independently (peak D, cornering and slip stiffness B C D, combined-slip
  * weights), the peak longitudinal force against a slip-ratio sweep, the
  * bilinear model's saturation points and friction ellipse,
- * zero-load behaviour, odd symmetry, and the radial-stiffness table. */
+ * zero-load behaviour, odd symmetry, and the radial-stiffness table; the
+ * four-tire pass against four single calls (bit for bit) and the Magic
+ * Formula's equations evaluated here with the C library's functions. */
 #include <math.h>
+#include <string.h>
 
 #include "test_util.h"
 #include "vehicle/vehicle.h"
@@ -196,7 +199,86 @@ static void test_peak_fx(void) {
   }
 }
 
+/* Pacejka's equations (docs/vehicle.md 1.2, 1.4) written out with libm's
+ * atan, sin, cos, exp and the general forms sin(c atan u), cos(c atan u). */
+static void magic_libm(const ko_tire *t, double Fz, double a, double k, double g, double *Fx,
+                       double *Fy) {
+  double fz0 = t->lambda_Fz0 * t->Fz0_N, dfz = (Fz - fz0) / fz0;
+  double ay = t->pHy3 * g - a;
+  double Dy = (t->pDy1 + t->pDy2 * dfz) * (1.0 - t->pDy3 * g * g) * Fz, Cy = t->pCy1;
+  double Ky = t->pKy1 * fz0 * sin(t->pKy4 * atan(Fz / (t->pKy2 * fz0))) * (1.0 - t->pKy3 * fabs(g));
+  double Ey = fmin(t->pEy1 * (1.0 - (t->pEy3 + t->pEy4 * g) * (ay > 0 ? 1.0 : -1.0)), 1.0);
+  double By = Ky / (Cy * Dy), x = By * ay;
+  double fy0 = Dy * sin(Cy * atan(x - Ey * (x - atan(x)))) + Fz * (t->pVy3 + t->pVy4 * dfz) * g;
+  double Dx = t->pDx1 * Fz, Cx = t->pCx1;
+  double Kx = Fz * (t->pKx1 + t->pKx2 * dfz) * exp(t->pKx3 * dfz), Bx = Kx / (Cx * Dx);
+  double fx0 = Dx * sin(Cx * atan(Bx * k - t->pEx1 * (Bx * k - atan(Bx * k))));
+  *Fx = cos(t->rCx1 * atan(t->rBx1 * a)) * fx0;
+  *Fy = cos(t->rCy1 * atan(t->rBy1 * k)) * fy0;
+}
+
+static int same_bits(double a, double b) { return memcmp(&a, &b, sizeof a) == 0; }
+
+static void test_four(void) {
+  ko_tire tf, tr;
+  ko_tire_defaults(&tf, 0);
+  ko_tire_defaults(&tr, 1);
+  /* camber terms on the rear tire (zero by default), so that every term
+   * of the lateral equations is exercised */
+  tr.pHy3 = 0.05;
+  tr.pDy2 = -0.1;
+  tr.pDy3 = 0.5;
+  tr.pKy3 = 0.2;
+  tr.pEy3 = 0.1;
+  tr.pEy4 = 0.3;
+  tr.pVy3 = 0.02;
+  tr.pVy4 = -0.01;
+  int differ = 0, far = 0, n = 0;
+  for (int c = 0; c < 600; c++) {
+    double Fz[4], a[4], k[4], g[4], fx[4], fy[4];
+    for (int i = 0; i < 4; i++) {
+      int j = 4 * c + i;
+      Fz[i] = 50.0 + 7.3 * (j % 157);
+      a[i] = -0.3 + 0.6 * ((j * 37) % 101) / 100.0;
+      k[i] = i < 2 ? 0.0 : -0.2 + 0.4 * ((j * 53) % 89) / 88.0;
+      g[i] = -0.05 + 0.1 * ((j * 11) % 13) / 12.0;
+    }
+    if (c % 7 == 0) k[3] = 0.0;      /* one rear lane without slip */
+    if (c % 11 == 0) Fz[1] = -10.0;  /* a lifted wheel */
+    if (c % 13 == 0) a[2] = NAN;     /* an invalid input on one lane */
+    ko_tire_forces_four(&tf, &tr, Fz, a, k, g, fx, fy);
+    for (int i = 0; i < 4; i++) {
+      const ko_tire *t = i < 2 ? &tf : &tr;
+      double fx1, fy1, fxl, fyl;
+      ko_tire_forces_camber(t, Fz[i], a[i], k[i], g[i], &fx1, &fy1);
+      differ += !same_bits(fx[i], fx1) || !same_bits(fy[i], fy1);
+      if (Fz[i] > 0 && isfinite(a[i])) {
+        magic_libm(t, Fz[i], a[i], k[i], g[i], &fxl, &fyl);
+        far += !ko_close(fx[i], fxl, 1e-12, 1e-10) || !ko_close(fy[i], fyl, 1e-12, 1e-10);
+        n++;
+      } else {
+        far += fx[i] != 0.0 || fy[i] != 0.0;
+      }
+    }
+  }
+  printf("four-tire pass: %d lanes differ from single calls, %d of %d off the libm equations\n",
+         differ, far, n);
+  KO_CHECK(differ == 0);
+  KO_CHECK(far == 0);
+  /* the bilinear model through the same pass */
+  tf.model = tr.model = KO_TIRE_BILINEAR;
+  double Fz[4] = {300, 320, 340, 360}, a[4] = {0.01, 0.05, -0.02, 0.1},
+         k[4] = {0, 0, 0.01, 0.2}, g[4] = {0, 0, 0, 0}, fx[4], fy[4];
+  ko_tire_forces_four(&tf, &tr, Fz, a, k, g, fx, fy);
+  for (int i = 0; i < 4; i++) {
+    double fx1, fy1;
+    ko_tire_forces(i < 2 ? &tf : &tr, Fz[i], a[i], k[i], &fx1, &fy1);
+    KO_CHECK(same_bits(fx[i], fx1) && same_bits(fy[i], fy1));
+  }
+}
+
 int main(void) {
+  test_four();
   test_magic();
   test_peak_fx();
   test_zero_load();
