@@ -95,11 +95,34 @@ int main(void) {
   double where = 0.0, e;
   const int n = 400000;
 
-  /* atan: the tire model's arguments (slip angles, B s of the Magic
-   * Formula: |x| up to about 100) densely, then the whole double range */
-  e = max_error_range(ko_atan, atanl, -100.0, 100.0, n, &where);
-  printf("atan [-100, 100]: max %.3f ulp at %.17g\n", e, where);
-  KO_CHECK(e <= 1.0);
+  /* The ranges: atan over the tire model's arguments (slip angles, B s of
+   * the Magic Formula: |x| up to about 100); sin, cos over C atan(.) of the
+   * Magic Formula (|C| pi/2 < 8 for C < 5) and the steer angles, then the
+   * reduction's whole range; exp over exp(pKx3 dfz) (|dfz| of a few), then
+   * the whole finite range including the subnormal results.  The bound is
+   * the measured largest error rounded up to a whole ulp. */
+  const struct {
+    const char *name;
+    fn_d f;
+    fn_ld ref;
+    double a, b;
+    int n;
+    double bound_ulp;
+  } ranges[] = {
+      {"atan [-100, 100]", ko_atan, atanl, -100.0, 100.0, n, 1.0},
+      {"sin [-8, 8]", sin1, sinl, -8.0, 8.0, n, 2.0},
+      {"cos [-8, 8]", cos1, cosl, -8.0, 8.0, n, 2.0},
+      {"sin [-2^28, 2^28]", sin1, sinl, -KO_ELEM_TRIG_MAX, KO_ELEM_TRIG_MAX, n / 4, 3.0},
+      {"cos [-2^28, 2^28]", cos1, cosl, -KO_ELEM_TRIG_MAX, KO_ELEM_TRIG_MAX, n / 4, 3.0},
+      {"exp [-10, 10]", ko_exp, expl, -10.0, 10.0, n, 2.0},
+      {"exp [-745, 709.78]", ko_exp, expl, -745.0, 709.78, n, 2.0},
+  };
+  for (size_t r = 0; r < sizeof ranges / sizeof ranges[0]; r++) {
+    e = max_error_range(ranges[r].f, ranges[r].ref, ranges[r].a, ranges[r].b, ranges[r].n, &where);
+    printf("%s: max %.3f ulp at %.17g\n", ranges[r].name, e, where);
+    KO_CHECK(e <= ranges[r].bound_ulp);
+  }
+  /* atan over the whole double range: random bit patterns, every binade */
   double ea = 0.0;
   for (int i = 0; i < 2 * n; i++) {
     double x = rng_any_finite(), ei = ulp_error(ko_atan(x), atanl((long double)x));
@@ -110,47 +133,19 @@ int main(void) {
   }
   printf("atan, random bit patterns: max %.3f ulp at %.17g\n", ea, where);
   KO_CHECK(ea <= 1.0);
-
-  /* sin, cos: C atan(.) of the Magic Formula (|C| pi/2 < 8 for C < 5) and
-   * the steer angles; then the reduction's whole range */
-  e = max_error_range(sin1, sinl, -8.0, 8.0, n, &where);
-  printf("sin [-8, 8]: max %.3f ulp at %.17g\n", e, where);
-  KO_CHECK(e <= 2.0);
-  e = max_error_range(cos1, cosl, -8.0, 8.0, n, &where);
-  printf("cos [-8, 8]: max %.3f ulp at %.17g\n", e, where);
-  KO_CHECK(e <= 2.0);
-  e = max_error_range(sin1, sinl, -KO_ELEM_TRIG_MAX, KO_ELEM_TRIG_MAX, n / 4, &where);
-  printf("sin [-2^28, 2^28]: max %.3f ulp at %.17g\n", e, where);
-  KO_CHECK(e <= 3.0);
-  e = max_error_range(cos1, cosl, -KO_ELEM_TRIG_MAX, KO_ELEM_TRIG_MAX, n / 4, &where);
-  printf("cos [-2^28, 2^28]: max %.3f ulp at %.17g\n", e, where);
-  KO_CHECK(e <= 3.0);
-  /* near the zeros: the doubles around k pi/2, k = 1..64 */
+  /* sin, cos near their zeros: the doubles around k pi/2, k = 1..64 */
   double ez = 0.0;
   for (int k = 1; k <= 64; k++) {
-    double x0 = (double)k * 1.57079632679489661923;
-    for (int j = -8; j <= 8; j++) {
-      double x = x0;
-      for (int s = 0; s < (j < 0 ? -j : j); s++) x = nextafter(x, j < 0 ? 0.0 : INFINITY);
+    double x = (double)k * 1.57079632679489661923;
+    for (int j = 0; j < 8; j++) x = nextafter(x, 0.0);
+    for (int j = -8; j <= 8; j++, x = nextafter(x, INFINITY)) {
       double es = ulp_error(ko_sin(x), sinl((long double)x));
       double ec = ulp_error(ko_cos(x), cosl((long double)x));
-      if (es > ez || ec > ez) {
-        ez = es > ec ? es : ec;
-        where = x;
-      }
+      ez = fmax(ez, fmax(es, ec));
     }
   }
-  printf("sin, cos next to k pi/2, k <= 64: max %.3f ulp at %.17g\n", ez, where);
+  printf("sin, cos next to k pi/2, k <= 64: max %.3f ulp\n", ez);
   KO_CHECK(ez <= 1.0);
-
-  /* exp: exp(pKx3 dfz) of the Magic Formula (|dfz| of a few) densely, then
-   * the whole finite range including the subnormal results */
-  e = max_error_range(ko_exp, expl, -10.0, 10.0, n, &where);
-  printf("exp [-10, 10]: max %.3f ulp at %.17g\n", e, where);
-  KO_CHECK(e <= 2.0);
-  e = max_error_range(ko_exp, expl, -745.0, 709.78, n, &where);
-  printf("exp [-745, 709.78]: max %.3f ulp at %.17g\n", e, where);
-  KO_CHECK(e <= 2.0);
 
   /* special values */
   const double tiny = 0x1p-1074, big = DBL_MAX;
