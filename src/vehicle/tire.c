@@ -134,9 +134,16 @@ static void bilinear_forces(const ko_tire *t, int n, const double *Fz, const dou
  *           Fx0 = Dx sin(Cx atan(Bx k - Ex (Bx k - atan(Bx k))))
  * combined: G_xa = cos(rCx1 atan(rBx1 a)), G_yk = cos(rCy1 atan(rBy1 k)),
  *           Fx = G_xa Fx0, Fy = G_yk Fy0. */
-KO_ELEM_INLINE double mf_curve(double B, double C, double D, double E, double s) {
-  double Bs = B * s;
-  return D * ko_sin(C * ko_atan(Bs - E * (Bs - ko_atan(Bs))));
+/* D sin(C atan(B s - E (B s - atan(B s)))) on n lanes, one elementary
+ * function over all the lanes at a time, so that the lanes' chains of
+ * dependent operations overlap. */
+KO_ELEM_INLINE void mf_curve(int n, const double *B, const double *C, const double *D,
+                             const double *E, const double *s, double *out) {
+  double bs[2 * LANES], at[2 * LANES];
+  for (int i = 0; i < n; i++) bs[i] = B[i] * s[i];
+  for (int i = 0; i < n; i++) at[i] = ko_atan(bs[i]);
+  for (int i = 0; i < n; i++) at[i] = ko_atan(bs[i] - E[i] * (bs[i] - at[i]));
+  for (int i = 0; i < n; i++) out[i] = D[i] * ko_sin(C[i] * at[i]);
 }
 
 /* The parameters of the lateral equations lane by lane (each lane may be
@@ -190,79 +197,104 @@ KO_ELEM_INLINE void cos_c_atan(int n, double c, const double *u, double *out) {
     for (int i = 0; i < n; i++) out[i] = ko_cos(c * ko_atan(u[i]));
 }
 
-/* The pure lateral force F_y0 and dfz of n lanes.  Every lane computes
- * every term (a lane whose inputs are invalid is discarded by the caller);
- * the conditions of the equations are selects. */
-KO_ELEM_INLINE void mf_lateral(const mf_lanes *p, int n, const double *Fz, const double *alpha,
-                               const double *gamma, double *dfz, double *fy0) {
-  double u[LANES], sk[LANES];
+/* The Magic Formula on n_axles x per_axle lanes (n <= LANES), lane i the
+ * tire axle[i / per_axle].  Every lane computes every term (a lane whose
+ * inputs are invalid is discarded by the caller); the conditions of the
+ * equations are selects.  The curves D sin(C atan(.)) of the lateral
+ * forces and of the longitudinal forces of the axles where a wheel slips
+ * are evaluated together (mf_curve on up to 2 n lanes).  No longitudinal
+ * slip on an axle (the front tires, the paper mode): F_x0 = D sin(0) = 0
+ * and G_yk = cos(0) = 1 exactly, so those terms are skipped, and selected
+ * away on a lane that does not slip. */
+KO_ELEM_INLINE void magic_lanes(const ko_tire *const *axle, int n_axles, int per_axle,
+                                const double *Fz, const double *alpha, const double *kappa,
+                                const double *gamma, double *Fx, double *Fy) {
+  const int n = n_axles * per_axle;
+  mf_lanes p;
+  double dfz[LANES], u[LANES], sk[LANES], svy[LANES], fy0[LANES];
+  double cB[2 * LANES], cC[2 * LANES], cD[2 * LANES], cE[2 * LANES], cS[2 * LANES];
+  double cv[2 * LANES], gxa[LANES], gyk[LANES];
+  double ok[2 * LANES]; /* 1 where the curve of the lane applies, else 0 */
+  int first[2];
+  for (int i = 0; i < n; i++) mf_lanes_set(&p, i, axle[i / per_axle]);
   for (int i = 0; i < n; i++) {
-    double fz0 = p->fz0[i], d = (Fz[i] - fz0) / fz0;
+    double fz0 = p.fz0[i], d = (Fz[i] - fz0) / fz0;
     dfz[i] = fz0 > 0 ? d : 0.0;
-    u[i] = Fz[i] / (p->pKy2[i] * fz0);
+    u[i] = Fz[i] / (p.pKy2[i] * fz0);
   }
-  sin_c_atan(n, p->pKy4, u, sk);
+  sin_c_atan(n, p.pKy4, u, sk);
+  /* lateral: lanes 0 .. n-1 of the curves */
   for (int i = 0; i < n; i++) {
-    double g = gamma[i], ay = p->pHy3[i] * g - alpha[i], Cy = p->pCy1[i];
-    double Dy = (p->pDy1[i] + p->pDy2[i] * dfz[i]) * (1.0 - p->pDy3[i] * g * g) * Fz[i];
+    double g = gamma[i], ay = p.pHy3[i] * g - alpha[i], Cy = p.pCy1[i];
+    double Dy = (p.pDy1[i] + p.pDy2[i] * dfz[i]) * (1.0 - p.pDy3[i] * g * g) * Fz[i];
     /* where pKy2 Fz0' <= 0 the equations set K_y = 0, so F_y0 = 0: ky_pos */
-    double Ky = p->pKy1[i] * p->fz0[i] * sk[i] * (1.0 - p->pKy3[i] * fabs(g));
-    int ky_pos = p->pKy2[i] * p->fz0[i] > 0;
+    double Ky = p.pKy1[i] * p.fz0[i] * sk[i] * (1.0 - p.pKy3[i] * fabs(g));
+    int ky_pos = p.pKy2[i] * p.fz0[i] > 0;
     double sg = ay > 0 ? 1.0 : ay < 0 ? -1.0 : 0.0;
-    double Ey = p->pEy1[i] * (1.0 - (p->pEy3[i] + p->pEy4[i] * g) * sg);
+    double Ey = p.pEy1[i] * (1.0 - (p.pEy3[i] + p.pEy4[i] * g) * sg);
     Ey = Ey > 1.0 ? 1.0 : Ey; /* Pacejka 2012: E <= 1 */
-    double f = mf_curve(Ky / (Cy * Dy), Cy, Dy, Ey, ay) +
-               Fz[i] * (p->pVy3[i] + p->pVy4[i] * dfz[i]) * g;
-    fy0[i] = ky_pos & (Dy > 0) & (Cy != 0) & (Ky != 0) ? f : 0.0;
+    cB[i] = Ky / (Cy * Dy);
+    cC[i] = Cy;
+    cD[i] = Dy;
+    cE[i] = Ey;
+    cS[i] = ay;
+    svy[i] = Fz[i] * (p.pVy3[i] + p.pVy4[i] * dfz[i]) * g;
+    ok[i] = ky_pos & (Dy > 0) & (Cy != 0) & (Ky != 0) ? 1.0 : 0.0;
   }
-}
-
-/* The longitudinal force and the combined-slip weights of n lanes of one
- * tire t, from mf_lateral's dfz and F_y0.  No longitudinal slip (the front
- * tires, the paper mode): Fx0 = D sin(0) = 0 and G_yk = cos(0) = 1 exactly,
- * so those terms are skipped where no lane slips, and selected away on a
- * lane that does not. */
-KO_ELEM_INLINE void mf_longitudinal(const ko_tire *t, int n, const double *Fz,
-                                    const double *alpha, const double *kappa,
-                                    const double *dfz, const double *fy0, double *Fx,
-                                    double *Fy) {
-  int slips = 0;
-  for (int i = 0; i < n; i++) slips |= kappa[i] != 0.0;
-  if (!slips) {
-    for (int i = 0; i < n; i++) {
-      Fx[i] = 0.0;
-      Fy[i] = fy0[i];
+  /* longitudinal: per_axle more curve lanes for each axle that slips */
+  int m = n;
+  for (int a = 0; a < n_axles; a++) {
+    const ko_tire *t = axle[a];
+    const double *fz = Fz + a * per_axle, *df = dfz + a * per_axle, *k = kappa + a * per_axle;
+    int slips = 0;
+    for (int j = 0; j < per_axle; j++) slips |= k[j] != 0.0;
+    first[a] = slips ? m : -1;
+    if (!slips) continue;
+    double ek[LANES], ua[LANES], uk[LANES];
+    for (int j = 0; j < per_axle; j++) {
+      ek[j] = ko_exp(t->pKx3 * df[j]);
+      ua[j] = t->rBx1 * alpha[a * per_axle + j];
+      uk[j] = t->rBy1 * k[j];
     }
-    return;
+    cos_c_atan(per_axle, t->rCx1, ua, gxa + a * per_axle);
+    cos_c_atan(per_axle, t->rCy1, uk, gyk + a * per_axle);
+    const double Cx = t->pCx1;
+    for (int j = 0; j < per_axle; j++) {
+      double Dx = t->pDx1 * fz[j];
+      double Kx = fz[j] * (t->pKx1 + t->pKx2 * df[j]) * ek[j];
+      cB[m + j] = Kx / (Cx * Dx);
+      cC[m + j] = Cx;
+      cD[m + j] = Dx;
+      cE[m + j] = t->pEx1;
+      cS[m + j] = k[j];
+      ok[m + j] = (Dx > 0) & (Cx != 0) & (Kx != 0) ? 1.0 : 0.0;
+    }
+    m += per_axle;
   }
-  const double Cx = t->pCx1;
-  double ek[LANES], ua[LANES], uk[LANES], gxa[LANES], gyk[LANES];
-  for (int i = 0; i < n; i++) {
-    ek[i] = ko_exp(t->pKx3 * dfz[i]);
-    ua[i] = t->rBx1 * alpha[i];
-    uk[i] = t->rBy1 * kappa[i];
-  }
-  cos_c_atan(n, t->rCx1, ua, gxa);
-  cos_c_atan(n, t->rCy1, uk, gyk);
-  for (int i = 0; i < n; i++) {
-    double Dx = t->pDx1 * Fz[i];
-    double Kx = Fz[i] * (t->pKx1 + t->pKx2 * dfz[i]) * ek[i];
-    double f = mf_curve(Kx / (Cx * Dx), Cx, Dx, t->pEx1, kappa[i]);
-    double fx0 = (Dx > 0) & (Cx != 0) & (Kx != 0) ? f : 0.0;
-    int slip = kappa[i] != 0.0;
-    Fx[i] = slip ? gxa[i] * fx0 : 0.0;
-    Fy[i] = slip ? gyk[i] * fy0[i] : fy0[i];
+  mf_curve(m, cB, cC, cD, cE, cS, cv);
+  for (int i = 0; i < n; i++) fy0[i] = ok[i] != 0.0 ? cv[i] + svy[i] : 0.0;
+  for (int a = 0; a < n_axles; a++) {
+    const int i0 = a * per_axle, c0 = first[a];
+    if (c0 < 0) {
+      for (int j = 0; j < per_axle; j++) {
+        Fx[i0 + j] = 0.0;
+        Fy[i0 + j] = fy0[i0 + j];
+      }
+      continue;
+    }
+    for (int j = 0; j < per_axle; j++) {
+      double fx0 = ok[c0 + j] != 0.0 ? cv[c0 + j] : 0.0;
+      int slip = kappa[i0 + j] != 0.0;
+      Fx[i0 + j] = slip ? gxa[i0 + j] * fx0 : 0.0;
+      Fy[i0 + j] = slip ? gyk[i0 + j] * fy0[i0 + j] : fy0[i0 + j];
+    }
   }
 }
 
-/* The Magic Formula on n lanes of one tire t. */
+/* The Magic Formula on n <= 2 lanes of one tire t. */
 static void magic_forces(const ko_tire *t, int n, const double *Fz, const double *alpha,
                          const double *kappa, const double *gamma, double *Fx, double *Fy) {
-  mf_lanes p;
-  double dfz[LANES], fy0[LANES];
-  for (int i = 0; i < n; i++) mf_lanes_set(&p, i, t);
-  mf_lateral(&p, n, Fz, alpha, gamma, dfz, fy0);
-  mf_longitudinal(t, n, Fz, alpha, kappa, dfz, fy0, Fx, Fy);
+  magic_lanes(&t, 1, n, Fz, alpha, kappa, gamma, Fx, Fy);
 }
 
 /* Largest |Fx| of the bilinear tire at slip angle alpha: with the slip
@@ -335,15 +367,8 @@ void ko_tire_forces_four(const ko_tire *front, const ko_tire *rear, const double
                          const double slip_angle_rad[4], const double slip_ratio[4],
                          const double camber_rad[4], double Fx_N[4], double Fy_N[4]) {
   if (front->model == KO_TIRE_MAGIC && rear->model == KO_TIRE_MAGIC) {
-    /* the lateral equations on the four lanes at once, the longitudinal
-     * ones per axle (one tire's coefficients) */
-    mf_lanes p;
-    double dfz[4], fy0[4];
-    for (int i = 0; i < 4; i++) mf_lanes_set(&p, i, i < 2 ? front : rear);
-    mf_lateral(&p, 4, Fz_N, slip_angle_rad, camber_rad, dfz, fy0);
-    mf_longitudinal(front, 2, Fz_N, slip_angle_rad, slip_ratio, dfz, fy0, Fx_N, Fy_N);
-    mf_longitudinal(rear, 2, Fz_N + 2, slip_angle_rad + 2, slip_ratio + 2, dfz + 2, fy0 + 2,
-                    Fx_N + 2, Fy_N + 2);
+    const ko_tire *axle[2] = {front, rear};
+    magic_lanes(axle, 2, 2, Fz_N, slip_angle_rad, slip_ratio, camber_rad, Fx_N, Fy_N);
   } else {
     model_forces(front, 2, Fz_N, slip_angle_rad, slip_ratio, camber_rad, Fx_N, Fy_N);
     model_forces(rear, 2, Fz_N + 2, slip_angle_rad + 2, slip_ratio + 2, camber_rad + 2,
