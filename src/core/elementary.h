@@ -3,15 +3,16 @@
  * (range reduction, then the rational and polynomial approximations of the
  * Cephes library, S. L. Moshier, "Methods and Programs for Mathematical
  * Functions", 1989, files atan.c, sin.c and exp.c), no libm call, so that:
- *  - the results are the same on every IEEE-754 machine and C library
- *    (every operation is a correctly rounded +, -, *, / in an order the
- *    source fixes; -ffp-contract=off keeps GCC from fusing them);
+ *  - the results are the same on every machine that evaluates doubles in
+ *    double precision (x86-64's SSE, AArch64), whatever its C library:
+ *    every operation is a correctly rounded +, -, *, / in an order the
+ *    source fixes, and -ffp-contract=off keeps GCC from fusing them;
  *  - a loop over them has no branch and no call: GCC vectorises it (the
  *    choices are selects of values computed on every path), and a vector
  *    lane rounds as the scalar code does, so vectorised and scalar builds
  *    agree bit for bit.
- * The functions are static inline so that the caller's loop sees their
- * bodies.  Accuracy against long-double references, measured by
+ * The functions are static inline and always inlined, so that the
+ * caller's loop sees their bodies.  Accuracy against long-double references, measured by
  * tests/core/test_elementary.c, is in docs/numerics.md. */
 #ifndef KO_CORE_ELEMENTARY_H
 #define KO_CORE_ELEMENTARY_H
@@ -60,7 +61,7 @@ KO_ELEM_INLINE double ko_atan(double x) {
 /* sin(x) and cos(x) together, |x| <= KO_ELEM_TRIG_MAX (2^28); NaN beyond
  * and for inf or NaN.  Reduction: n = nearest integer to |x| 2/pi, r = |x|
  * - n pi/2 with pi/2 in four parts (three of 25 bits, so that n times each
- * is exact for n < 2^28, and a 53-bit tail: 153 bits of pi/2), |r| <=
+ * is exact for n < 2^28, and a 53-bit tail: pi/2 to 2.3e-41), |r| <=
  * pi/4; sin r = r + r z S(z), cos r = 1 - z/2 + z^2 C(z), z = r^2, the
  * degree-5 polynomials of Cephes sin.c; the quadrant n mod 4 picks and
  * signs them; sin(-x) = -sin(x), so sin(-0) = -0. */
