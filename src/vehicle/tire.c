@@ -197,7 +197,7 @@ KO_ELEM_INLINE void cos_c_atan(int n, double c, const double *u, double *out) {
     for (int i = 0; i < n; i++) out[i] = ko_cos(c * ko_atan(u[i]));
 }
 
-/* The Magic Formula on n_axles x per_axle lanes (n <= LANES), lane i the
+/* The Magic Formula on n_axles (<= 2) x per_axle lanes (n <= LANES), lane i the
  * tire axle[i / per_axle].  Every lane computes every term (a lane whose
  * inputs are invalid is discarded by the caller); the conditions of the
  * equations are selects.  The curves D sin(C atan(.)) of the lateral
