@@ -2,9 +2,15 @@
  * (DESIGN.md 3.8, paper eq. 1), the steering command to the front wheels,
  * and the algebraic loop between accelerations and elastic load transfer.
  * Equations and sources: docs/dynamics.md sections 1-3. */
+/* ko_atan's selects are if-converted, and its loop vectorised, only
+ * without trapping-math, a flag that changes no value (src/vehicle/tire.c) */
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC optimize("no-trapping-math")
+#endif
 #include <math.h>
 #include <string.h>
 
+#include "core/elementary.h"
 #include "vehicle/dyn_impl.h"
 
 void ko_sim_options_default(ko_sim_options *o) {
@@ -114,6 +120,7 @@ static void contact_kinematics(const ko_sim *s, double vmin, int paper, const do
                                double vlong[4]) {
   const double vx = x[KO_S_VX], vy = x[KO_S_VY], r = x[KO_S_R], om = x[KO_S_OMEGA];
   const double rw = s->veh.tire[1].radius_m;
+  double tan_alpha[4];
   for (int i = 0; i < KO_NWHEELS; i++) {
     /* a rear wheel without toe: cos 0 = 1, sin 0 = 0 exactly */
     double h = (i < 2 ? wheel_rad[i] : 0.0) + toe_rad[i];
@@ -131,9 +138,11 @@ static void contact_kinematics(const ko_sim *s, double vmin, int paper, const do
     double vl = cs[i] * vpx + sn[i] * vpy, vt = -sn[i] * vpx + cs[i] * vpy;
     double den = fmax(fabs(vl), vmin);
     vlong[i] = vl;
-    alpha[i] = atan(vt / den);
+    tan_alpha[i] = vt / den;
     kappa[i] = (i >= 2 && !paper) ? (om * rw - vl) / den : 0.0;
   }
+  /* the four slip angles in one loop the compiler vectorises */
+  for (int i = 0; i < KO_NWHEELS; i++) alpha[i] = ko_atan(tan_alpha[i]);
 }
 
 /* The elastic chassis' hub deflections (docs/vehicle.md 3.5) under this
@@ -243,11 +252,13 @@ ko_status ko_dyn_eval(ko_sim *s, const ko_sim_options *opt, int paper, const dou
     sumFx = F_ctrl + F_drag;
     sumFy = 0;
     Mz = 0;
-    for (int i = 0; i < KO_NWHEELS; i++) {
-      double Fz = ev->loads.Fz_N[i], fx = 0, fy = 0;
+    for (int i = 0; i < KO_NWHEELS; i++)
       ev->camber_rad[i] = ev->loads.roll_rad + ev->defl.camber_rad[i];
-      ko_tire_forces_camber(&v->tire[i < 2 ? 0 : 1], Fz, alpha[i], kappa[i],
-                            ev->camber_rad[i], &fx, &fy);
+    double fx4[4], fy4[4];
+    ko_tire_forces_four(&v->tire[0], &v->tire[1], ev->loads.Fz_N, alpha, kappa, ev->camber_rad,
+                        fx4, fy4);
+    for (int i = 0; i < KO_NWHEELS; i++) {
+      double Fz = ev->loads.Fz_N[i], fx = fx4[i], fy = fy4[i];
       if (Fz > 0 && v->rolling_resistance > 0)
         fx -= v->rolling_resistance * Fz * smooth_sign(vlong[i], 0.1);
       ev->Fx[i] = fx;
