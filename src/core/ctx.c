@@ -26,8 +26,8 @@
  *   only when the stack is unwound through libfyaml (valgrind, or
  *   ASAN_OPTIONS=fast_unwind_on_malloc=0): the default frame-pointer
  *   unwinder stops in libfyaml, which is built without frame pointers.  The
- *   input that reaches the leak, a single-quoted key holding '', is refused
- *   before libfyaml makes its text (src/io/yaml.c). */
+ *   input that reaches the leak, a single-quoted scalar holding '''', is
+ *   refused before libfyaml makes its text (src/io/yaml.c). */
 const char *__lsan_default_suppressions(void);
 const char *__lsan_default_suppressions(void) {
   return "leak:libfontconfig.so\nleak:libcairo.so\nleak:libpango\n"

@@ -255,51 +255,57 @@ static ko_status count_expanded(const char *name, struct fy_node *fyn, int follo
   return st;
 }
 
-/* Refuses a single-quoted key that holds an escaped quote ('') anywhere in
- * the tree under fyn, at the key's position.  libfyaml 0.7.12 sizes the text
- * of such a key short and loses its atom iterator's chunks when it makes the
- * text (docs/libfyaml.md 4), so the key is found from its source bytes
- * (text, between the token's marks, which exclude the quotes) before any
- * call makes its text.  No kartopt key holds a quote.  Nesting past
- * KO_YAML_MAX_DEPTH is left for count_expanded to report. */
-static ko_status check_quoted_keys(const char *name, const char *text, size_t len,
-                                   struct fy_node *fyn, int depth, ko_ctx *ctx) {
+/* Refuses a single-quoted scalar (key or value) anywhere in the tree under
+ * fyn that holds two escaped quotes in a row (''''), at the scalar's
+ * position.  libfyaml 0.7.12 reads such a scalar wrong: 'x''''y' comes out
+ * as x''' (a quote for the y), and where its chunks outgrow the iterator's
+ * eight in place it also loses them (docs/libfyaml.md 4).  The scalar is
+ * found from its source bytes (text, between the token's marks, which
+ * exclude the quotes) before any call makes its text; one escaped quote
+ * ('it''s') reads right and is kept.  Nesting past KO_YAML_MAX_DEPTH is
+ * left for count_expanded to report. */
+static ko_status check_single_quoted(const char *name, const char *text, size_t len,
+                                     struct fy_node *fyn, const char *key, int is_key, int depth,
+                                     ko_ctx *ctx) {
   if (!fyn || depth > KO_YAML_MAX_DEPTH || fy_node_is_alias(fyn)) return KO_OK;
   void *it = NULL;
   ko_status st = KO_OK;
-  if (fy_node_is_mapping(fyn)) {
+  if (fy_node_is_scalar(fyn)) {
+    struct fy_token *tok =
+        fy_node_get_style(fyn) == FYNS_SINGLE_QUOTED ? fy_node_get_scalar_token(fyn) : NULL;
+    const struct fy_mark *m0 = tok ? fy_token_start_mark(tok) : NULL;
+    const struct fy_mark *m1 = tok ? fy_token_end_mark(tok) : NULL;
+    if (!m0 || !m1 || !(m0->input_pos < m1->input_pos) || m1->input_pos > len) return KO_OK;
+    const char *s = text + m0->input_pos;
+    size_t n = m1->input_pos - m0->input_pos;
+    for (size_t i = 0; i + 3 < n; i++) {
+      if (memcmp(s + i, "''''", 4) != 0) continue;
+      char shown[65]; /* the scalar as written: control bytes as '?', cut at 64 */
+      size_t k = n < 64 ? n : 64;
+      for (size_t j = 0; j < k; j++) shown[j] = (unsigned char)s[j] < 0x20 ? '?' : s[j];
+      shown[k] = '\0';
+      /* the position of the opening quote, just before the mark */
+      return ko_fail_at(ctx, KO_ERR_INPUT, name, m0->line + 1, m0->column > 0 ? m0->column : 1,
+                        is_key ? shown : key,
+                        "%s%s%stwo escaped quotes in a row ('''') in a single-quoted scalar, "
+                        "which libfyaml 0.7.12 reads wrong (docs/libfyaml.md 4): write it in "
+                        "double quotes", is_key ? "" : "'", is_key ? "" : shown,
+                        is_key ? "" : "': ");
+    }
+  } else if (fy_node_is_mapping(fyn)) {
     struct fy_node_pair *p;
     while (!st && (p = fy_node_mapping_iterate(fyn, &it))) {
       struct fy_node *k = fy_node_pair_key(p);
-      struct fy_token *tok = k && fy_node_is_scalar(k) && !fy_node_is_alias(k) &&
-                                     fy_node_get_style(k) == FYNS_SINGLE_QUOTED
-                                 ? fy_node_get_scalar_token(k)
-                                 : NULL;
-      const struct fy_mark *m0 = tok ? fy_token_start_mark(tok) : NULL;
-      const struct fy_mark *m1 = tok ? fy_token_end_mark(tok) : NULL;
-      if (m0 && m1 && m0->input_pos < m1->input_pos && m1->input_pos <= len) {
-        for (size_t i = m0->input_pos; i + 1 < m1->input_pos; i++) {
-          if (text[i] != '\'' || text[i + 1] != '\'') continue;
-          char shown[65]; /* the key as written: control bytes as '?', cut at 64 */
-          size_t n = m1->input_pos - m0->input_pos;
-          n = n < 64 ? n : 64;
-          for (size_t j = 0; j < n; j++) {
-            unsigned char c = (unsigned char)text[m0->input_pos + j];
-            shown[j] = c < 0x20 ? '?' : (char)c;
-          }
-          shown[n] = '\0';
-          return ko_fail_at(ctx, KO_ERR_INPUT, name, m0->line + 1, m0->column + 1, shown,
-                            "a single-quoted key holds a quote (''): no key of kartopt's "
-                            "files does (docs/libfyaml.md 4)");
-        }
-      }
-      if (!(st = check_quoted_keys(name, text, len, k, depth + 1, ctx)))
-        st = check_quoted_keys(name, text, len, fy_node_pair_value(p), depth + 1, ctx);
+      if ((st = check_single_quoted(name, text, len, k, NULL, 1, depth + 1, ctx))) break;
+      /* the key's text for the message: a scalar key that passed above */
+      const char *kt = k && fy_node_is_scalar(k) && !fy_node_is_alias(k) ? fy_node_get_scalar0(k)
+                                                                          : NULL;
+      st = check_single_quoted(name, text, len, fy_node_pair_value(p), kt, 0, depth + 1, ctx);
     }
   } else if (fy_node_is_sequence(fyn)) {
     struct fy_node *c;
     while (!st && (c = fy_node_sequence_iterate(fyn, &it)))
-      st = check_quoted_keys(name, text, len, c, depth + 1, ctx);
+      st = check_single_quoted(name, text, len, c, key, 0, depth + 1, ctx);
   }
   return st;
 }
@@ -466,7 +472,7 @@ static ko_status parse(const char *name, char *text, size_t len, ko_yaml_doc *do
   doc->fyd = build(text, len, FYPCF_ALLOW_DUPLICATE_KEYS, diag);
   if (doc->fyd) {
     key_index keys = {NULL, 0, 0};
-    st = check_quoted_keys(name, text, len, fy_document_root(doc->fyd), 0, ctx);
+    st = check_single_quoted(name, text, len, fy_document_root(doc->fyd), NULL, 0, 0, ctx);
     if (!st) st = check_keys(name, fy_document_root(doc->fyd), &keys, &plain, ctx);
     ko_free(keys.slot);
   }

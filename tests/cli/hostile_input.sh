@@ -41,16 +41,19 @@ printf 'name: x\n? a:\t:\n' > complex-key.yaml
 expect complex-key.yaml complex-key.yaml:2:1: "a complex mapping key"
 printf 'tubes:\n  - ? a:\t:\n' > complex-item.yaml
 expect complex-item.yaml complex-item.yaml:2:5: "a complex mapping key"
-# a single-quoted key holding escaped quotes: libfyaml 0.7.12 loses 2 kB
-# making its text (found by fuzz_maneuver; the sanitizer builds report the
-# leak if such a key reaches libfyaml); refused from its bytes, as a flow
-# key and as a nested block key, while such a value still reads
+# two escaped quotes in a row in a single-quoted scalar: libfyaml 0.7.12
+# reads 'x''''y' as x''' and, past eight chunks, loses 0.5-2 kB (found by
+# fuzz_maneuver; the sanitizer builds report the leak if such a scalar
+# reaches libfyaml); refused from its bytes as a flow key, a nested block
+# key and a value, while one escaped quote still reads
 printf "{'''''''''''''''''''''''''''min_speed_m_per_s'''''''''''''''''''''''''''''''}" > quote-key.yaml
-expect quote-key.yaml quote-key.yaml:1:3: "key '''''''''''''''''''''''''''min_speed_m_per_s"
+expect quote-key.yaml quote-key.yaml:1:2: "key '''''''''''''''''''''''''''min_speed_m_per_s"
 printf "name: x\nspeed:\n  'entry''''''''''''''''''''': 18\n" > quote-key-nested.yaml
-expect quote-key-nested.yaml quote-key-nested.yaml:3:4: "a single-quoted key holds a quote ('')"
+expect quote-key-nested.yaml quote-key-nested.yaml:3:3: "two escaped quotes in a row ('''') in a single-quoted scalar"
 printf "name: 'x''''''''''''''''''''''''y'\n" > quote-value.yaml
-expect quote-value.yaml quote-value.yaml:1:1: "missing hub point 'hub_fl'"
+expect quote-value.yaml quote-value.yaml:1:7: "key 'name': 'x''''"
+printf "name: 'the driver''s kart'\n" > quote-one.yaml
+expect quote-one.yaml quote-one.yaml:1:1: "missing hub point 'hub_fl'"
 
 # nine levels of ten aliases each: 1e9 nodes once expanded
 python3 - <<'PY'
