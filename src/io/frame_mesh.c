@@ -438,7 +438,25 @@ static double piece_elements(const reader *r, const rd_piece *p, double h) {
   return fmax(ne, 1.0);
 }
 
-#define KO_MAX_ELEMENTS 4e6
+/* Bounds of the mesh, checked from the element counts before any element is
+ * made.  A kart frame meshes into hundreds to thousands of elements; 1e6 is
+ * 2000 times the reference kart and bounds memory and time.  A piece of
+ * length L is divided into at most ceil(L / 0.1 mm) elements: 0.1 mm is 300
+ * times shorter than a kart tube's diameter, 100 times the node merge
+ * tolerance and the side of the node hash's cells, so that a cell holds a
+ * bounded number of nodes (at 2 um, 50 nodes shared each cell and every
+ * lookup walked them).  A piece the geometry makes shorter stays one
+ * element. */
+#define KO_MAX_ELEMENTS 1e6
+#define KO_MIN_ELEMENT_M 1e-4
+
+/* Where a mesh bound of tube tb is reported: its own element_length_mm, else
+ * the mesh block (or the end of the file when there is none). */
+static ko_ynode mesh_key(const reader *r, const rd_tube *tb) {
+  ko_ynode at = r->mesh_at.doc ? r->mesh_at : r->root_last;
+  if (tb->h_m > 0 && !ko_yaml_get(&tb->at, "element_length_mm", &at)) at = tb->at;
+  return at;
+}
 
 ko_status ko_mesh_tubes(reader *r) {
   ko_ctx *ctx = r->ctx;
@@ -447,11 +465,24 @@ ko_status ko_mesh_tubes(reader *r) {
   for (size_t t = 0; t < r->n_tubes; t++) {
     const rd_tube *tb = &r->tubes[t];
     double h = (tb->h_m > 0 ? tb->h_m : r->h_m) * scale;
-    for (size_t k = 0; k < tb->n_pieces; k++)
-      total += piece_elements(r, &r->pieces[tb->first_piece + k], h);
+    for (size_t k = 0; k < tb->n_pieces; k++) {
+      const rd_piece *p = &r->pieces[tb->first_piece + k];
+      double len = ko_mesh_piece_length(p), ne = piece_elements(r, p, h), le = len / ne;
+      if (ne > 1 && ne > ceil(len / KO_MIN_ELEMENT_M - 1e-9)) {
+        ko_ynode at = mesh_key(r, tb);
+        if (p->arc && r->bend_at.doc && ne > ceil(len / h - 1e-9))
+          at = r->bend_at; /* the bend angle, not the length, sets the count */
+        char with[64] = "";
+        if (scale != 1) snprintf(with, sizeof with, " (element lengths scaled by %g)", scale);
+        return ko_yaml_fail(ctx, &at, "the mesh gives elements of %.3g mm on tube '%s'%s, "
+                            "shorter than %.1f mm: use a longer element_length_mm (or a larger "
+                            "max_bend_angle_deg)", le * 1e3, tb->name, with,
+                            KO_MIN_ELEMENT_M * 1e3);
+      }
+      total += ne;
+    }
     if (total > KO_MAX_ELEMENTS) {
-      ko_ynode at = r->mesh_at.doc ? r->mesh_at : r->root_last;
-      if (tb->h_m > 0 && !ko_yaml_get(&tb->at, "element_length_mm", &at)) at = tb->at;
+      ko_ynode at = mesh_key(r, tb);
       return ko_yaml_fail(ctx, &at, "the element length gives more than %.0f elements (at "
                           "tube '%s'): use a longer element_length_mm", KO_MAX_ELEMENTS,
                           tb->name);

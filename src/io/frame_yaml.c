@@ -419,6 +419,7 @@ static ko_status parse_mesh(reader *r, const ko_ynode *n) {
   if (!st && r->max_bend_rad > KO_PI / 2 && ko_yaml_get(n, "max_bend_angle_deg", &vb))
     st = ko_yaml_fail(r->ctx, &vb, "max_bend_angle_deg must be at most 90");
   if (!ko_yaml_get(n, "element_length_mm", &r->mesh_at) && !r->mesh_at.doc) r->mesh_at = *n;
+  ko_yaml_get(n, "max_bend_angle_deg", &r->bend_at);
   return st;
 }
 

@@ -88,6 +88,7 @@ typedef struct reader {
   ko_ynode root_last; /* root of the file asked for */
   double h_m, max_bend_rad;
   ko_ynode mesh_at;
+  ko_ynode bend_at; /* mesh.max_bend_angle_deg, when a file gives it */
   int euler_bernoulli; /* analysis.beam_theory: 0 timoshenko, 1 euler-bernoulli */
   char name[KO_NAME_MAX];
   /* geometry */

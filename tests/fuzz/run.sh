@@ -33,6 +33,13 @@ seeds() {
   esac
 }
 
+# Longest input libFuzzer makes.  The BDF seeds include exported decks of
+# the reference kart (57-129 kB): mutating them cost 5 times the executions
+# of 8 kB inputs and reached less coverage in the same time (docs/fuzzing.md),
+# so BDF inputs stop at 8 kB, which keeps the small exported decks whole;
+# a deck's size limits are cases of the bad-input suite.
+max_len() { case $1 in bdf) echo 8192 ;; *) echo 131072 ;; esac; }
+
 # The targets write each input to a file (fuzz_util.h): on a memory file
 # system when there is one, unless TMPDIR names another place.
 if [ -z "${TMPDIR:-}" ] && [ -d /dev/shm ] && [ -w /dev/shm ]; then export TMPDIR=/dev/shm; fi
@@ -46,7 +53,7 @@ for t in "${targets[@]}"; do
   # shellcheck disable=SC2046
   ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     "$exe" -max_total_time="$seconds" -runs="$runs" -seed="${KO_FUZZ_SEED:-0}" -timeout=10 \
-    -rss_limit_mb=2048 -max_len=131072 -print_final_stats=1 \
+    -rss_limit_mb=2048 -max_len="$(max_len "$t")" -print_final_stats=1 \
     -dict="$top/tests/fuzz/$t.dict" -artifact_prefix="$art" \
     "$work" "$top/tests/fuzz/corpus/$t" $(seeds "$t") >"$log" 2>&1
   rc=$?
