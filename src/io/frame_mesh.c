@@ -441,13 +441,12 @@ static double piece_elements(const reader *r, const rd_piece *p, double h) {
 /* Bounds of the mesh, checked from the element counts before any element is
  * made.  A kart frame meshes into hundreds to thousands of elements; 2e5,
  * the bound on a BDF deck's elements, is 400 times the reference kart and
- * bounds memory and time.  A piece of
- * length L is divided into at most ceil(L / 0.1 mm) elements: 0.1 mm is 300
- * times shorter than a kart tube's diameter, 100 times the node merge
- * tolerance and the side of the node hash's cells, so that a cell holds a
- * bounded number of nodes (at 2 um, 50 nodes shared each cell and every
- * lookup walked them).  A piece the geometry makes shorter stays one
- * element. */
+ * bounds memory and time.  A piece of length L is divided into at most
+ * ceil(L / 0.1 mm) elements: 0.1 mm is 300 times shorter than a kart tube's
+ * diameter, 100 times the node merge tolerance and the side of the node
+ * hash's cells, so that a cell holds a bounded number of nodes (at 2 um, 50
+ * nodes shared each cell and every lookup walked them).  A piece the
+ * geometry makes shorter stays one element. */
 #define KO_MAX_ELEMENTS 2e5
 #define KO_MIN_ELEMENT_M 1e-4
 
