@@ -366,71 +366,35 @@ static void compute_activity(const ko_frame *f, int *active, int only_present, i
   }
 }
 
-/* The upper triangle's sparsity pattern of the reduced K in compressed
- * columns, each column's rows ascending and unique: the diagonal of every free
- * DOF and every pair (i <= j) of the reduced DOFs of one block.  A counting
- * sort of the pairs by column, then each column's rows made unique (a mark
- * per row) and ordered by insertion (a column holds a few dozen rows): linear
- * in the pairs, the same pattern as a sort of all pairs by (column, row).
- * On success *colp_out [n_free + 1] and *rows_out [(*colp_out)[n_free]] are
- * the caller's (ko_free). */
-static ko_status upper_pattern(const ko_fem *fem, size_t **colp_out, int **rows_out,
-                               ko_ctx *ctx) {
-  size_t n = fem->n_free;
-  *colp_out = NULL;
-  *rows_out = NULL;
-  size_t *colp = ko_calloc(ctx, n + 1, sizeof *colp);
-  size_t *next = ko_calloc(ctx, n + 1, sizeof *next); /* fill cursor, then row mark */
-  int *rows = NULL;
-  if (!colp || !next) goto nomem;
-  for (size_t j = 0; j < n; j++) colp[j + 1] = 1;
+/* K with its upper triangle's sparsity pattern and zero values: the diagonal
+ * of every free DOF and every pair (i <= j) of the reduced DOFs of one
+ * block, as CHOLMOD triplets of a symmetric (upper) matrix, which
+ * cholmod_triplet_to_sparse sorts by column and row and merges (linear in
+ * the pairs).  NULL when CHOLMOD is out of memory. */
+static cholmod_sparse *upper_pattern(ko_fem *fem) {
+  size_t n = fem->n_free, nt = n;
+  for (size_t b = 0; b < fem->n_blocks; b++)
+    nt += (size_t)fem->blocks[b].r * (size_t)(fem->blocks[b].r + 1) / 2;
+  cholmod_triplet *T = cholmod_allocate_triplet(n, n, nt, 1, CHOLMOD_REAL, &fem->cm);
+  if (!T) return NULL;
+  int *ti = T->i, *tj = T->j;
+  double *tx = T->x;
+  size_t k = 0;
+  for (size_t j = 0; j < n; j++, k++) ti[k] = tj[k] = (int)j;
   for (size_t b = 0; b < fem->n_blocks; b++) {
     const blk *bk = &fem->blocks[b];
     for (int a = 0; a < bk->r; a++)
-      for (int c = a; c < bk->r; c++) {
+      for (int c = a; c < bk->r; c++, k++) {
         int i = bk->red[a], j = bk->red[c];
-        colp[(size_t)(i > j ? i : j) + 1]++;
+        ti[k] = i < j ? i : j;
+        tj[k] = i < j ? j : i;
       }
   }
-  for (size_t j = 0; j < n; j++) colp[j + 1] += colp[j];
-  rows = ko_calloc(ctx, colp[n] + 1, sizeof *rows);
-  if (!rows) goto nomem;
-  for (size_t j = 0; j < n; j++) {
-    rows[colp[j]] = (int)j;
-    next[j] = colp[j] + 1;
-  }
-  for (size_t b = 0; b < fem->n_blocks; b++) {
-    const blk *bk = &fem->blocks[b];
-    for (int a = 0; a < bk->r; a++)
-      for (int c = a; c < bk->r; c++) {
-        int i = bk->red[a], j = bk->red[c];
-        rows[next[i > j ? i : j]++] = i < j ? i : j;
-      }
-  }
-  for (size_t i = 0; i < n; i++) next[i] = n; /* no column has marked row i yet */
-  size_t out = 0;
-  for (size_t j = 0; j < n; j++) {
-    size_t start = colp[j], end = colp[j + 1], first = out;
-    for (size_t k = start; k < end; k++) {
-      int i = rows[k];
-      if (next[i] == j) continue;
-      next[i] = j;
-      size_t m = out++;
-      for (; m > first && rows[m - 1] > i; m--) rows[m] = rows[m - 1];
-      rows[m] = i;
-    }
-    colp[j] = first;
-  }
-  colp[n] = out;
-  ko_free(next);
-  *colp_out = colp;
-  *rows_out = rows;
-  return KO_OK;
-nomem:
-  ko_free(colp);
-  ko_free(next);
-  ko_free(rows);
-  return KO_ERR_NOMEM;
+  memset(tx, 0, nt * sizeof *tx);
+  T->nnz = nt;
+  cholmod_sparse *K = cholmod_triplet_to_sparse(T, 0, &fem->cm);
+  cholmod_free_triplet(&T, &fem->cm);
+  return K;
 }
 
 static long find_pos(const cholmod_sparse *A, long row, long col) {
@@ -541,8 +505,6 @@ ko_status ko_fem_create(const ko_frame *f, const ko_fem_options *opt, ko_fem **o
   fem->n_masses = f->n_masses;
   size_t nf = fem->n_full;
   rowbuf rb = {0}, eq = {0};
-  size_t *colp = NULL; /* the pattern of K (upper_pattern) */
-  int *rows = NULL;
   int *numbered = NULL;
   fem->fixed = ko_calloc(ctx, nf + 1, sizeof(int));
   fem->dependent = ko_calloc(ctx, nf + 1, sizeof(int));
@@ -636,8 +598,6 @@ ko_status ko_fem_create(const ko_frame *f, const ko_fem_options *opt, ko_fem **o
     st = build_block(fem, bk, dofs, bk->kind ? 6 : 12, ctx);
     if (st) goto fail;
   }
-  st = upper_pattern(fem, &colp, &rows, ctx);
-  if (st) goto fail;
 
   cholmod_start(&fem->cm);
   fem->cm_started = 1;
@@ -645,14 +605,8 @@ ko_status ko_fem_create(const ko_frame *f, const ko_fem_options *opt, ko_fem **o
   fem->cm.error_handler = NULL;
   if (o.factor == KO_FACTOR_SIMPLICIAL) fem->cm.supernodal = CHOLMOD_SIMPLICIAL;
   if (o.factor == KO_FACTOR_SUPERNODAL) fem->cm.supernodal = CHOLMOD_SUPERNODAL;
-  fem->K = cholmod_allocate_sparse(fem->n_free, fem->n_free, colp[fem->n_free], 1, 1, 1,
-                                   CHOLMOD_REAL, &fem->cm);
+  fem->K = upper_pattern(fem);
   if (!fem->K) { st = ko_fail(ctx, KO_ERR_NOMEM, "CHOLMOD could not allocate K"); goto fail; }
-  {
-    int *Ap = fem->K->p;
-    for (size_t j = 0; j <= fem->n_free; j++) Ap[j] = (int)colp[j];
-    memcpy(fem->K->i, rows, colp[fem->n_free] * sizeof *rows);
-  }
   for (size_t b = 0; b < fem->n_blocks; b++) {
     blk *bk = &fem->blocks[b];
     for (int a = 0; a < bk->r; a++)
@@ -676,16 +630,12 @@ ko_status ko_fem_create(const ko_frame *f, const ko_fem_options *opt, ko_fem **o
 
   rowbuf_free(&rb, nf);
   rowbuf_free(&eq, nf);
-  ko_free(colp);
-  ko_free(rows);
   ko_free(numbered);
   *out = fem;
   return KO_OK;
 fail:
   rowbuf_free(&rb, nf);
   rowbuf_free(&eq, nf);
-  ko_free(colp);
-  ko_free(rows);
   ko_free(numbered);
   ko_fem_destroy(&fem);
   return st ? st : KO_ERR_INTERNAL;
