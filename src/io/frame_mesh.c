@@ -467,7 +467,7 @@ ko_status ko_mesh_tubes(reader *r) {
     double h = (tb->h_m > 0 ? tb->h_m : r->h_m) * scale;
     for (size_t k = 0; k < tb->n_pieces; k++) {
       const rd_piece *p = &r->pieces[tb->first_piece + k];
-      double len = ko_mesh_piece_length(p), ne = piece_elements(r, p, h), le = len / ne;
+      double len = ko_mesh_piece_length(p), ne = piece_elements(r, p, h);
       if (ne > 1 && ne > ceil(len / KO_MIN_ELEMENT_M - 1e-9)) {
         ko_ynode at = mesh_key(r, tb);
         if (p->arc && r->bend_at.doc && ne > ceil(len / h - 1e-9))
@@ -476,7 +476,7 @@ ko_status ko_mesh_tubes(reader *r) {
         if (scale != 1) snprintf(with, sizeof with, " (element lengths scaled by %g)", scale);
         return ko_yaml_fail(ctx, &at, "the mesh gives elements of %.3g mm on tube '%s'%s, "
                             "shorter than %.1f mm: use a longer element_length_mm (or a larger "
-                            "max_bend_angle_deg)", le * 1e3, tb->name, with,
+                            "max_bend_angle_deg)", len / ne * 1e3, tb->name, with,
                             KO_MIN_ELEMENT_M * 1e3);
       }
       total += ne;
